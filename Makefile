@@ -1,0 +1,41 @@
+# Two commands for a newcomer: `make run` and `make test`. Both create .venv on first use from
+# the pinned requirements.lock.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+export RERUN_TELEMETRY_ENABLED := false
+
+.PHONY: run test bench venv lock clean
+
+$(STAMP): requirements.lock setup.py setup.cfg package.xml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
+		--no-build-isolation -e .
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/sawtooth-twin simulate --scene standard --duration 20
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+bench: $(STAMP)
+	$(BIN)/python bench/engine_speed.py
+
+# Re-resolve requirements.txt into requirements.lock: every distribution pip would download.
+# (pip freeze would also list the ROS message packages that the ROS wheels register themselves,
+# which no index serves.)
+lock:
+	rm -rf /tmp/sawtooth-lock && $(PYTHON) -m venv /tmp/sawtooth-lock
+	/tmp/sawtooth-lock/bin/pip install --quiet --dry-run --ignore-installed \
+		--report /tmp/sawtooth-lock/report.json -r requirements.txt
+	$(PYTHON) -c "import json; r = json.load(open('/tmp/sawtooth-lock/report.json')); \
+		pins = sorted(f\"{i['metadata']['name']}=={i['metadata']['version']}\" for i in r['install']); \
+		open('requirements.lock', 'w').write('\\n'.join(pins) + '\\n')"
+
+clean:
+	rm -rf $(VENV) build *.egg-info

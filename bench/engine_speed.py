@@ -1,0 +1,195 @@
+"""Engine speed: particle-steps per second, real-time factor and compile time.
+
+Usage (from the repository root):
+    .venv/bin/python bench/engine_speed.py [--quick] [--seconds S] [--repeats K]
+
+Measures, on one core, (1) the standard scene (fill 0.6, 126 spheres) with gear5 and verlet,
+(2) the cost per particle-step from 100 to 10,000 spheres (the standard channel with more
+cells), (3) where the time goes: the same state run with one term compiled out at a time,
+(4) compile time of a kernel into an empty cache and its load time from the cache. Runs of
+different variants alternate and each figure is the median of the repeats (the machine is
+shared and noisy). Writes docs/benchmarks/engine_speed.{csv,md,png}.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import dataclasses
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from sawtooth_twin import Scene, Simulator  # noqa: E402
+from sawtooth_twin.resources import find_scene  # noqa: E402
+from sawtooth_twin.simulator import compiled_kernel  # noqa: E402
+
+OUT = ROOT / "docs" / "benchmarks"
+
+
+def standard(method: str = "gear5", cells: int = 10, fill: float = 0.6) -> Scene:
+    scene = Scene.from_yaml(find_scene("standard"))
+    integ = dataclasses.replace(scene.integrator, method=method)
+    channel = dataclasses.replace(scene.channel, cells=cells)
+    particles = dataclasses.replace(scene.particles, fill=fill)
+    return scene.with_changes(integrator=integ, channel=channel, particles=particles)
+
+
+def warmed(scene: Scene, warmup: float) -> Simulator:
+    sim = Simulator(scene)
+    sim.run(warmup)  # leave the lattice start: measure a shaken, mixed state
+    return sim
+
+
+def time_run(sim: Simulator, seconds: float) -> float:
+    t0 = time.perf_counter()
+    sim.run(seconds)
+    return time.perf_counter() - t0
+
+
+def measure(variants: dict[str, Simulator], seconds: float, repeats: int) -> dict[str, float]:
+    """Median wall time per simulated second of each variant, runs interleaved."""
+    times = {k: [] for k in variants}
+    for _ in range(repeats):
+        for name, sim in variants.items():
+            times[name].append(time_run(sim, seconds) / seconds)
+    return {k: statistics.median(v) for k, v in times.items()}
+
+
+def compile_times(method: str) -> dict[str, float]:
+    """Cold compile (empty numba cache) and warm load of the standard scene's kernel, each in a
+    fresh interpreter."""
+    code = ("import time, sys; sys.path.insert(0, %r); t0 = time.perf_counter();"
+            "from bench.engine_speed import standard; from sawtooth_twin import Simulator;"
+            "s = Simulator(standard(%r)); s.run(1e-5); print(time.perf_counter() - t0)"
+            % (str(ROOT), method))
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        cold = float(subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                                    capture_output=True, text=True).stdout)
+        warm = float(subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                                    capture_output=True, text=True).stdout)
+    return {"cold": cold, "warm": warm}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run")
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--quick", action="store_true", help="fewer sizes, shorter runs")
+    args = ap.parse_args()
+    seconds = 0.2 if args.quick else args.seconds
+    OUT.mkdir(parents=True, exist_ok=True)
+    rows = []
+
+    print("== standard scene, fill 0.6", flush=True)
+    sims = {m: warmed(standard(m), 0.5) for m in ("gear5", "verlet")}
+    n = sims["gear5"].scene.particles.count
+    for m, per_s in measure(sims, seconds, args.repeats).items():
+        rows.append({"section": "standard", "variant": m, "spheres": n,
+                     "particle_steps_per_s": n / per_s / sims[m].dt,
+                     "real_time_factor": 1.0 / per_s,
+                     "ns_per_particle_step": per_s * sims[m].dt / n * 1e9})
+        print(f"  {m:7s} {n} spheres: {1 / per_s:6.2f} x real time, "
+              f"{n / per_s / sims[m].dt:.3g} particle-steps/s", flush=True)
+
+    print("== where the time goes (gear5, standard state, one term compiled out)", flush=True)
+    base = sims["gear5"]
+    variants = {"full": base}
+    for flag in ("observe", "pairs", "walls", "base"):
+        sim = warmed(standard("gear5"), 0.0)
+        sim.state.restore(base.state)
+        sim.plan = dataclasses.replace(base.plan, **{flag: False})
+        sim._kernel = compiled_kernel(sim.plan)
+        sim._advance(0)
+        variants[f"without {flag}"] = sim
+    for name, per_s in measure(variants, seconds / 2, args.repeats).items():
+        rows.append({"section": "ablation", "variant": name, "spheres": n,
+                     "particle_steps_per_s": n / per_s / base.dt,
+                     "real_time_factor": 1.0 / per_s,
+                     "ns_per_particle_step": per_s * base.dt / n * 1e9})
+        print(f"  {name:16s} {per_s * base.dt / n * 1e9:6.1f} ns per particle-step", flush=True)
+
+    print("== scaling (gear5 and verlet, fill 0.6)", flush=True)
+    cell_counts = [8, 40, 160] if args.quick else [8, 20, 40, 80, 200, 400, 800]
+    for cells in cell_counts:
+        sims = {m: warmed(standard(m, cells=cells), 0.2) for m in ("gear5", "verlet")}
+        k = sims["gear5"].scene.particles.count
+        span = seconds * min(1.0, 400 / k)
+        for m, per_s in measure(sims, span, max(3, args.repeats // 2)).items():
+            rows.append({"section": "scaling", "variant": m, "spheres": k,
+                         "particle_steps_per_s": k / per_s / sims[m].dt,
+                         "real_time_factor": 1.0 / per_s,
+                         "ns_per_particle_step": per_s * sims[m].dt / k * 1e9})
+            print(f"  {m:7s} {k:6d} spheres: {per_s * sims[m].dt / k * 1e9:6.1f} ns per "
+                  f"particle-step", flush=True)
+
+    print("== compile time (standard scene)", flush=True)
+    for m in ("gear5", "verlet"):
+        c = compile_times(m)
+        rows.append({"section": "compile", "variant": m, "spheres": n, "cold_s": c["cold"],
+                     "warm_s": c["warm"]})
+        print(f"  {m:7s} cold {c['cold']:.1f} s, from cache {c['warm']:.2f} s", flush=True)
+
+    write(rows)
+
+
+def write(rows: list[dict]) -> None:
+    keys = ["section", "variant", "spheres", "particle_steps_per_s", "real_time_factor",
+            "ns_per_particle_step", "cold_s", "warm_s"]
+    with open(OUT / "engine_speed.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
+    lines = ["| section | variant | spheres | particle-steps/s | x real time | ns/particle-step |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["section"] == "compile":
+            lines.append(f"| compile | {r['variant']} | {r['spheres']} | cold {r['cold_s']:.1f} s"
+                         f" | from cache {r['warm_s']:.2f} s | |")
+        else:
+            lines.append(f"| {r['section']} | {r['variant']} | {r['spheres']} | "
+                         f"{r['particle_steps_per_s']:.3g} | {r['real_time_factor']:.2f} | "
+                         f"{r['ns_per_particle_step']:.1f} |")
+    (OUT / "engine_speed.md").write_text("\n".join(lines) + "\n")
+    (OUT / "engine_speed.json").write_text(json.dumps(rows, indent=1))
+    plot(rows)
+    print(f"wrote {OUT}/engine_speed.csv, .md, .png")
+
+
+def plot(rows: list[dict]) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for m, mark in (("gear5", "o-"), ("verlet", "s-")):
+        pts = sorted((r["spheres"], r["ns_per_particle_step"]) for r in rows
+                     if r["section"] == "scaling" and r["variant"] == m)
+        if pts:
+            ax[0].plot(*zip(*pts), mark, label=m)
+    ax[0].set_xscale("log")
+    ax[0].set_ylim(bottom=0)
+    ax[0].set_xlabel("spheres")
+    ax[0].set_ylabel("ns per particle-step (median)")
+    ax[0].set_title("cost per particle-step, standard channel, fill 0.6")
+    ax[0].legend()
+    abl = [r for r in rows if r["section"] == "ablation"]
+    ax[1].barh([r["variant"] for r in abl], [r["ns_per_particle_step"] for r in abl])
+    ax[1].set_xlabel("ns per particle-step (median)")
+    ax[1].set_title("gear5, 126 spheres: one term compiled out")
+    fig.tight_layout()
+    fig.savefig(OUT / "engine_speed.png", dpi=120)
+
+
+if __name__ == "__main__":
+    main()

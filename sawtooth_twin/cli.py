@@ -1,0 +1,86 @@
+"""The ``sawtooth-twin`` command line."""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+from tqdm import tqdm
+
+from .errors import SceneError, SimulationUnstable
+from .resources import find_scene
+from .scene import Scene
+from .simulator import Simulator
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    scene = Scene.from_yaml(find_scene(args.scene))
+    if args.method or args.dt:
+        from dataclasses import replace
+        integ = replace(scene.integrator, **{k: v for k, v in
+                                             (("method", args.method), ("dt", args.dt)) if v})
+        scene = scene.with_changes(integrator=integ)
+    t0 = time.perf_counter()
+    sim = Simulator(scene)
+    sim.run(0.0)
+    setup = time.perf_counter() - t0
+    steps = round(args.duration / scene.integrator.dt)
+    t0 = time.perf_counter()
+    with tqdm(total=steps, unit="step", unit_scale=True, disable=args.quiet,
+              desc=f"{args.scene} ({sim.scene.particles.count} spheres)") as bar:
+        sim.run(args.duration, progress=bar.update)
+    wall = time.perf_counter() - t0
+    warmup = min(args.warmup, 0.5 * args.duration)
+    drift = sim.drift_velocity(since=warmup)
+    gamma = sim.post_collision_angles(since=warmup)
+    contacts = sim.mean_contact_duration(since=warmup)
+    n = sim.scene.particles.count
+    geom = sim.geometry
+    print(f"scene               {find_scene(args.scene)}")
+    print(f"spheres             {n}" + (f" ({n / geom.capacity:.3f} of the maximum "
+                                         f"{geom.max_per_cell} per cell)" if geom else ""))
+    print(f"simulated           {sim.time:.4g} s with {scene.integrator.method}, "
+          f"dt = {scene.integrator.dt:.3g} s (observables after {warmup:.3g} s)")
+    print(f"drift velocity v_y  {drift.mean * 1e3:.4g} +- {drift.stderr * 1e3:.2g} mm/s "
+          f"(negative: towards -y, the paper's direction)")
+    if len(gamma):
+        print(f"wall collisions     {len(gamma)}, {100 * np.mean(gamma > 90):.1f} % leave with "
+              f"gamma > 90 deg")
+    if contacts.n:
+        print(f"contact duration    {contacts.mean * 1e3:.4g} +- {contacts.stderr * 1e3:.2g} ms "
+              f"(mean of {contacts.n})")
+    print(f"run speed           {wall:.3g} s wall for {sim.time:.4g} s simulated: "
+          f"{sim.time / wall:.3g} x real time, {n * steps / wall:.3g} particle-steps/s "
+          f"(set-up and compile {setup:.3g} s)")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sawtooth-twin",
+                                     description="Digital twin of a shaken sawtooth channel.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    sim = sub.add_parser("simulate", help="run a scene and print its observables")
+    sim.add_argument("--scene", default="standard",
+                     help="scene file, or the name of one in config/scenes (default: standard)")
+    sim.add_argument("--duration", type=float, default=20.0, help="simulated seconds (20)")
+    sim.add_argument("--warmup", type=float, default=2.0,
+                     help="seconds left out of the observables (2, at most half the run)")
+    sim.add_argument("--method", choices=("gear5", "verlet"), help="override the integrator")
+    sim.add_argument("--dt", type=float, help="override the time step [s]")
+    sim.add_argument("--quiet", action="store_true", help="no progress bar")
+    sim.set_defaults(func=_simulate)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (SceneError, SimulationUnstable) as exc:
+        print(f"sawtooth-twin: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

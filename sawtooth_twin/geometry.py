@@ -1,0 +1,251 @@
+"""Channel geometry: wall polylines, per-bin wall lookup, the inside test, capacity and placement.
+
+One source of truth: the engine's wall arrays, the node's markers, the replay and the reports all
+take the walls from :func:`channel_geometry`.
+
+Frame: the channel axis is y (periodic over ``period``), the shaking direction is x. Walking along
++y, the right wall (x > 0) goes from a tooth tip at (w/2, kL) out to the depth h along the short
+face (angle alpha with the x axis; alpha = 0: perpendicular to the axis), then back to the next
+tip at (w/2, (k+1)L) along the long face (angle beta with the x axis). The left wall is its mirror
+image x -> -x, moved along y by shift * L. The cells thus narrow towards +y, and the spheres
+drift towards -y, as in the paper's Fig. 1(b).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .errors import SceneError
+from .kernels.walls import WallArrays
+from .scene import Channel
+
+_EPS = 1e-12
+
+
+@dataclass(frozen=True)
+class Walls:
+    """Wall segments and vertices (see ``kernels.walls.WallArrays`` for the layout).
+
+    arrays: the kernel's view; bin_size [m] of the y bins over [0, period); x_clear [m]: no wall
+    point has |x| < x_clear. seg_a, seg_e, seg_len are the segments (m, 2), (m, 2), (m,) [m].
+    """
+    arrays: WallArrays
+    bin_size: float
+    x_clear: float
+
+    @property
+    def seg_a(self) -> np.ndarray:
+        return self.arrays.seg_a
+
+    @property
+    def seg_e(self) -> np.ndarray:
+        return self.arrays.seg_e
+
+    @property
+    def seg_len(self) -> np.ndarray:
+        return self.arrays.seg_len
+
+
+@dataclass(frozen=True)
+class ChannelGeometry:
+    """Everything the engine and its users need to know about the channel's shape.
+
+    polylines: list of (p, 2) [m] arrays, the walls over one full period (for display).
+    period [m]; cell_length [m]; cells; max_per_cell: spheres of a dense packing of one cell;
+    cell_sites: (max_per_cell, 2) [m] centres of that packing in cell 0.
+    """
+    channel: Channel
+    radius: float
+    polylines: tuple
+    walls: Walls
+    period: float
+    cell_length: float
+    cells: int
+    cell_sites: np.ndarray
+
+    @property
+    def max_per_cell(self) -> int:
+        return len(self.cell_sites)
+
+    @property
+    def capacity(self) -> int:
+        return self.max_per_cell * self.cells
+
+    def all_sites(self) -> np.ndarray:
+        """(capacity, 2) [m]: the dense packing repeated in every cell."""
+        shifts = np.arange(self.cells)[:, None] * self.cell_length
+        sites = np.repeat(self.cell_sites[None], self.cells, axis=0).copy()
+        sites[..., 1] += shifts
+        return sites.reshape(-1, 2)
+
+    def right_profile(self, y: np.ndarray) -> np.ndarray:
+        """x of the right wall at height y [m] (the wall is a function of y for alpha > 0)."""
+        return _right_profile(self.channel, np.asarray(y))
+
+    def clearance(self, points: np.ndarray) -> np.ndarray:
+        """Signed distance [m] of each point to the nearest wall: negative outside the channel."""
+        return wall_clearance(self.channel, self.walls, np.asarray(points, dtype=np.float64))
+
+    def check_inside(self, positions: np.ndarray) -> None:
+        """Raise SceneError if a sphere centred at ``positions`` would cut a wall."""
+        c = self.clearance(positions)
+        bad = np.flatnonzero(c < self.radius * (1.0 - 1e-9))
+        if len(bad):
+            i = int(bad[0])
+            raise SceneError(f"particles.positions[{i}] = {positions[i].tolist()} is {c[i]:.4g} m "
+                             f"from a wall; allowed: inside the channel, at least the radius "
+                             f"{self.radius:g} m from every wall")
+
+
+def _right_profile(ch: Channel, y: np.ndarray) -> np.ndarray:
+    if ch.shape == "straight":
+        return np.full_like(y, ch.width / 2, dtype=np.float64)
+    w, h, L = ch.passage_width, ch.depth, ch.cell_length
+    y_short = h * math.tan(ch.alpha)
+    u = np.mod(y, L)
+    long_x = w / 2 + h - (u - y_short) / math.tan(ch.beta)
+    short_x = w / 2 + u / math.tan(ch.alpha) if ch.alpha > 0 else long_x
+    return np.where(u < y_short, short_x, long_x)
+
+
+def _right_wall_points(ch: Channel, first: int, last: int) -> np.ndarray:
+    """Polyline of the right wall from cell ``first`` to cell ``last`` (exclusive)."""
+    if ch.shape == "straight":
+        return np.array([[ch.width / 2, first * ch.length], [ch.width / 2, last * ch.length]])
+    w, h, L = ch.passage_width, ch.depth, ch.cell_length
+    pts = []
+    for k in range(first, last):
+        pts.append((w / 2, k * L))
+        pts.append((w / 2 + h, k * L + h * math.tan(ch.alpha)))
+    pts.append((w / 2, last * L))
+    return np.array(pts, dtype=np.float64)
+
+
+def _wall_polylines(ch: Channel, first: int, last: int) -> list[np.ndarray]:
+    right = _right_wall_points(ch, first, last)
+    left = right.copy()
+    left[:, 0] *= -1.0
+    if ch.shape == "sawtooth":
+        left[:, 1] += ch.shift * ch.cell_length
+    return [right, left]
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _build_walls(ch: Channel, radius: float) -> Walls:
+    period = ch.period
+    # Two extra cells on each side (the shifted wall starts up to one cell early): a sphere near
+    # y = 0 or y = period meets real segments and vertices, so the kernel never shifts walls.
+    extra = 2 if ch.shape == "sawtooth" else ch.cells
+    lines = _wall_polylines(ch, -extra, ch.cells + extra)
+    seg_a, seg_b, vp, e1, e2 = [], [], [], [], []
+    for pts in lines:
+        seg_a.append(pts[:-1])
+        seg_b.append(pts[1:])
+        if len(pts) > 2:
+            vp.append(pts[1:-1])
+            e1.append(_unit(pts[:-2] - pts[1:-1]))
+            e2.append(_unit(pts[2:] - pts[1:-1]))
+    seg_a, seg_b = np.concatenate(seg_a), np.concatenate(seg_b)
+    d = seg_b - seg_a
+    seg_len = np.linalg.norm(d, axis=1)
+    seg_e = d / seg_len[:, None]
+    if vp:
+        vert_p, vert_e1, vert_e2 = np.concatenate(vp), np.concatenate(e1), np.concatenate(e2)
+    else:
+        vert_p = vert_e1 = vert_e2 = np.zeros((0, 2))
+
+    nbins = max(1, int(period / radius))
+    bin_size = period / nbins
+    # A contact needs distance < R, so a slot lists what comes within R of its y range.
+    reach = radius * (1.0 + 1e-6)
+    seg_lo = np.minimum(seg_a[:, 1], seg_b[:, 1]) - reach
+    seg_hi = np.maximum(seg_a[:, 1], seg_b[:, 1]) + reach
+    seg_side = np.where(seg_a[:, 0] + seg_b[:, 0] >= 0.0, 0, 1)
+    vert_side = np.where(vert_p[:, 0] >= 0.0, 0, 1)
+    seg_start, seg_items, vert_start, vert_items, x_near = [0], [], [0], [], []
+    for side in (0, 1):
+        for b in range(nbins):
+            y0, y1 = b * bin_size, (b + 1) * bin_size
+            segs = np.flatnonzero((seg_hi >= y0) & (seg_lo <= y1) & (seg_side == side))
+            verts = np.flatnonzero((vert_p[:, 1] + reach >= y0) & (vert_p[:, 1] - reach <= y1)
+                                   & (vert_side == side))
+            seg_items.extend(segs.tolist())
+            vert_items.extend(verts.tolist())
+            seg_start.append(len(seg_items))
+            vert_start.append(len(vert_items))
+            x_near.append(min((_min_abs_x(seg_a[k], seg_b[k], y0 - reach, y1 + reach)
+                               for k in segs), default=np.inf))
+    arrays = WallArrays(
+        seg_a=seg_a, seg_e=seg_e, seg_n=np.stack([-seg_e[:, 1], seg_e[:, 0]], axis=1),
+        seg_len=seg_len, vert_p=vert_p, vert_e1=vert_e1, vert_e2=vert_e2,
+        seg_start=np.array(seg_start, np.int64), seg_items=np.array(seg_items, np.int64),
+        vert_start=np.array(vert_start, np.int64), vert_items=np.array(vert_items, np.int64),
+        x_near=np.array(x_near))
+    x_clear = float(np.min(np.abs(np.concatenate(lines)[:, 0])))
+    return Walls(arrays=arrays, bin_size=bin_size, x_clear=x_clear)
+
+
+def _min_abs_x(a: np.ndarray, b: np.ndarray, y0: float, y1: float) -> float:
+    """Smallest |x| [m] of the part of segment a-b with y in [y0, y1] (it is linear in t)."""
+    dy = b[1] - a[1]
+    if abs(dy) < _EPS:
+        t0, t1 = 0.0, 1.0
+    else:
+        t0, t1 = sorted(((y0 - a[1]) / dy, (y1 - a[1]) / dy))
+        t0, t1 = max(t0, 0.0), min(t1, 1.0)
+    return float(min(abs(a[0] + t * (b[0] - a[0])) for t in (t0, t1)))
+
+
+def wall_clearance(ch: Channel, w: Walls, points: np.ndarray) -> np.ndarray:
+    """Signed distance [m] from each point (n, 2) [m] to the nearest wall (negative outside)."""
+    p = points[:, None, :]
+    rel = p - w.seg_a[None]
+    t = np.clip(np.einsum("nmk,mk->nm", rel, w.seg_e), 0.0, w.seg_len[None])
+    closest = w.seg_a[None] + t[..., None] * w.seg_e[None]
+    dist = np.linalg.norm(p - closest, axis=-1).min(axis=1)
+    x, y = points[:, 0], points[:, 1]
+    shift = ch.shift * ch.cell_length if ch.shape == "sawtooth" else 0.0
+    inside = (x < _right_profile(ch, y)) & (x > -_right_profile(ch, y - shift))
+    return np.where(inside, dist, -dist)
+
+
+def _check_channel(ch: Channel, radius: float) -> None:
+    d = 2 * radius
+    if ch.shape == "straight":
+        if ch.width <= d:
+            raise SceneError(f"channel.width = {ch.width:g} m is too narrow for a sphere of "
+                             f"diameter {d:g} m; allowed: width > {d:g}")
+    elif ch.passage_width <= d:
+        raise SceneError(f"channel.passage_width = {ch.passage_width:g} m is too narrow for a "
+                         f"sphere of diameter {d:g} m to pass; allowed: passage_width > {d:g}")
+    # The pair kernel uses the minimum image along y: the corridor must be longer than two
+    # interaction ranges (diameter plus the neighbour-list skin).
+    from .neighbours import SKIN_FRACTION
+    if ch.period <= 2.0 * d * (1.0 + SKIN_FRACTION):
+        raise SceneError(f"channel period {ch.period:g} m is too short for spheres of diameter "
+                         f"{d:g} m; allowed: more than {2 * d * (1 + SKIN_FRACTION):g} m "
+                         "(add cells or lengthen the channel)")
+
+
+@lru_cache(maxsize=64)
+def channel_geometry(ch: Channel, radius: float) -> ChannelGeometry:
+    """The geometry of ``ch`` for spheres of ``radius`` [m] (cached: channels are frozen)."""
+    from .packing import cell_packing
+
+    _check_channel(ch, radius)
+    walls = _build_walls(ch, radius)
+    sites = cell_packing(ch, radius, lambda pts: wall_clearance(ch, walls, pts))
+    if len(sites) == 0:
+        raise SceneError(f"the channel's cells ({ch.cell_length:.3g} m long) hold no sphere of "
+                         f"radius {radius:g} m; allowed: cells a dense packing can put a sphere in "
+                         "(deepen the teeth or widen the passage)")
+    return ChannelGeometry(channel=ch, radius=radius,
+                           polylines=tuple(_wall_polylines(ch, 0, ch.cells)), walls=walls,
+                           period=ch.period, cell_length=ch.cell_length, cells=ch.cells,
+                           cell_sites=sites)

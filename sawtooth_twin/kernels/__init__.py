@@ -1,0 +1,1 @@
+"""numba kernels: plain functions over flat arrays. They import nothing of ours but ``jit``."""

@@ -1,0 +1,217 @@
+"""The step kernel, built per Plan: the Plan's flags are compile-time constants of the closure,
+so LLVM removes every branch of an absent term (absent code, not terms multiplied by zero).
+
+One call advances up to ``nsteps`` steps with no Python in between and no allocation except at a
+neighbour-list rebuild. It stops early with a status the Python wrapper acts on.
+"""
+import math
+from collections import namedtuple
+
+from ..jit import inline_kernel, kernel
+from .base import kondic_friction, slip_reversed, snap_to_rolling
+from .cell_list import build_neighbours
+from .integrators import gear_correct, gear_predict, verlet_correct, verlet_predict
+from .pairs import pair_forces
+from .walls import wall_forces
+
+DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
+
+Params = namedtuple("Params", [
+    "dt", "inv_dt", "half_dt2", "period", "radius", "diameter", "inv_d", "inv_m", "mass",
+    "r_over_inertia", "k_n", "gamma_m", "k_w", "gamma_mw", "mu_s_mg", "mu_d_mg",
+    "max_overlap", "vmax_dt2", "cutoff", "half_skin2", "inv_bin",
+])
+Params.__doc__ = """Scalars of a scene for the kernel, SI units; gamma_m = gamma_n m_eff [kg/s],
+r_over_inertia = R / I [1/(kg m)], mu_*_mg = mu m g [N], vmax_dt2 = (v_max dt)^2 [m^2],
+half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m]."""
+
+
+@inline_kernel
+def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, x_ev, v_ev, w_ev, force, alpha,
+             rolling, slip_u, nbr, nbr_count, nbr_start, walls, wall_since, pair_events,
+             n_pair_events, wall_events, n_wall_events, prm, drive):
+    """Accelerations at the evaluation point (x_ev, v_ev, w_ev): force (n, 2) becomes the
+    translational acceleration [m/s^2], alpha (n, 2) the angular one [rad/s^2]. The flags are
+    the caller's compile-time constants. Returns (largest overlap [m], its particle)."""
+    n = x_ev.shape[0]
+    period = prm.period if PERIODIC else 0.0
+    for i in range(n):
+        force[i, 0] = 0.0
+        force[i, 1] = 0.0
+    worst = 0.0
+    worst_i = -1
+    if PAIRS:
+        worst, worst_i = pair_forces(
+            x_ev, v_ev, force, nbr, nbr_count, period, PERIODIC, prm.diameter,
+            prm.k_n, prm.gamma_m, prm.inv_d, OBSERVE, nbr_start, step,
+            pair_events, n_pair_events)
+    if WALLS:
+        o, oi = wall_forces(
+            x_ev, v_ev, force, walls, prm.inv_bin, prm.radius, prm.k_w, prm.gamma_mw,
+            prm.inv_d, OBSERVE, wall_since, step, wall_events, n_wall_events)
+        if o > worst:
+            worst = o
+            worst_i = oi
+
+    drive_fx = 0.0
+    if DRIVE:
+        omega = drive[1]
+        drive_fx = -prm.mass * drive[0] * omega * omega * math.cos(
+            drive[2] + omega * prm.dt * (step - drive[3]))
+
+    # forces -> accelerations, in place
+    for i in range(n):
+        fox = force[i, 0] + drive_fx
+        foy = force[i, 1]
+        if BASE:
+            fx, fy, roll, ux, uy = kondic_friction(
+                fox, foy, v_ev[i, 0], v_ev[i, 1], w_ev[i, 0], w_ev[i, 1], rolling[i],
+                slip_u[i, 0], slip_u[i, 1], prm.radius, prm.mu_s_mg, prm.mu_d_mg)
+            rolling[i] = roll
+            slip_u[i, 0] = ux
+            slip_u[i, 1] = uy
+            fox += fx
+            foy += fy
+            # I dw/dt = (-R z) x f: dw_x/dt = R f_y / I, dw_y/dt = -R f_x / I
+            alpha[i, 0] = prm.r_over_inertia * fy
+            alpha[i, 1] = -prm.r_over_inertia * fx
+        force[i, 0] = fox * prm.inv_m
+        force[i, 1] = foy * prm.inv_m
+    return worst, worst_i
+
+
+@inline_kernel
+def rebuilt(tr, image, ref_pos, period):
+    """Remember the unwrapped positions [m] at a neighbour-list build (for its rebuild rule)."""
+    for i in range(tr.shape[1]):
+        ref_pos[i, 0] = tr[0, i, 0]
+        ref_pos[i, 1] = tr[0, i, 1] + image[i] * period
+
+
+def make_step_kernel(plan):
+    """Compile (or load from numba's cache) the step kernel of ``plan``."""
+    GEAR = plan.method == "gear5"
+    PAIRS = plan.pairs
+    WALLS = plan.walls
+    BASE = plan.base
+    DRIVE = plan.drive
+    PERIODIC = plan.periodic
+    OBSERVE = plan.observe
+
+    @kernel
+    def run_steps(nsteps, step0, tr, rot, image, rolling, slip_u, scratch,
+                  nbr, nbr_count, nbr_start, ref_pos, stale, builds,
+                  walls, wall_since, pair_events, n_pair_events, wall_events, n_wall_events,
+                  prm, drive):
+        """Advance from step ``step0``. Returns (status, steps done, particle, value).
+        ``nsteps = 0`` only sets the accelerations r_2 from the forces of the current state,
+        as an integrator needs before its first step.
+
+        scratch: (6, n, 2) work arrays: predicted positions, velocities, spins, forces
+        (then accelerations), angular accelerations, predicted spin angles.
+        """
+        n = tr.shape[1]
+        m = 2 * n
+        period = prm.period if PERIODIC else 0.0
+        x_ev = scratch[0]
+        v_ev = scratch[1]
+        w_ev = scratch[2]
+        force = scratch[3]
+        alpha = scratch[4]
+        # flat (K, 2n) / (2n,) views for the vectorised integrator loops
+        tr_f = tr.reshape((tr.shape[0], m))
+        rot_f = rot.reshape((rot.shape[0], m))
+        x_f = x_ev.reshape(m)
+        v_f = v_ev.reshape(m)
+        w_f = w_ev.reshape(m)
+        force_f = force.reshape(m)
+        alpha_f = alpha.reshape(m)
+        angle_f = scratch[5].reshape(m)
+        if nsteps == 0:
+            if PAIRS and stale[0]:
+                if not build_neighbours(tr[0], prm.cutoff, period, nbr, nbr_count, OBSERVE,
+                                        nbr_start):
+                    return NEIGHBOURS_FULL, 0, -1, 0.0
+                rebuilt(tr, image, ref_pos, period)
+                stale[0] = False
+                builds[0] += 1
+            for j in range(m):
+                x_f[j] = tr_f[0, j]
+                v_f[j] = tr_f[1, j] * prm.inv_dt
+                w_f[j] = rot_f[1, j] * prm.inv_dt
+            worst, worst_i = evaluate(
+                PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step0, x_ev, v_ev, w_ev, force,
+                alpha, rolling, slip_u, nbr, nbr_count, nbr_start, walls, wall_since,
+                pair_events, n_pair_events, wall_events, n_wall_events, prm, drive)
+            for j in range(m):
+                tr_f[2, j] = prm.half_dt2 * force_f[j]
+                if BASE:
+                    rot_f[2, j] = prm.half_dt2 * alpha_f[j]
+            if worst > prm.max_overlap:
+                return OVERLAP, 0, worst_i, worst
+            return DONE, 0, -1, 0.0
+        for s in range(nsteps):
+            step = step0 + s + 1  # the step that ends at time step * dt
+            if OBSERVE:
+                if PAIRS and pair_events.shape[0] - n_pair_events[0] < n * nbr.shape[1]:
+                    return EVENTS_FULL, s, -1, 0.0
+                if WALLS and wall_events.shape[0] - n_wall_events[0] < n:
+                    return EVENTS_FULL, s, -1, 0.0
+            if PAIRS and stale[0]:
+                if not build_neighbours(tr[0], prm.cutoff, period, nbr, nbr_count, OBSERVE,
+                                        nbr_start):
+                    return NEIGHBOURS_FULL, s, -1, 0.0
+                rebuilt(tr, image, ref_pos, period)
+                stale[0] = False
+                builds[0] += 1
+
+            if GEAR:
+                gear_predict(tr_f, x_f, v_f, prm.inv_dt)
+                if BASE:
+                    gear_predict(rot_f, angle_f, w_f, prm.inv_dt)
+            else:
+                verlet_predict(tr_f, x_f, v_f, prm.inv_dt)
+                if BASE:
+                    verlet_predict(rot_f, angle_f, w_f, prm.inv_dt)
+            worst, worst_i = evaluate(
+                PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, x_ev, v_ev, w_ev, force,
+                alpha, rolling, slip_u, nbr, nbr_count, nbr_start, walls, wall_since,
+                pair_events, n_pair_events, wall_events, n_wall_events, prm, drive)
+            if worst > prm.max_overlap:
+                return OVERLAP, s, worst_i, worst
+
+            if GEAR:
+                gear_correct(tr_f, force_f, prm.half_dt2)
+                if BASE:
+                    gear_correct(rot_f, alpha_f, prm.half_dt2)
+            else:
+                verlet_correct(tr_f, force_f, prm.half_dt2)
+                if BASE:
+                    verlet_correct(rot_f, alpha_f, prm.half_dt2)
+
+            for i in range(n):
+                if BASE and not rolling[i] and prm.mu_d_mg > 0.0:
+                    if slip_reversed(tr[1, i, 0], tr[1, i, 1], rot[1, i, 0], rot[1, i, 1],
+                                     slip_u[i, 0], slip_u[i, 1], prm.radius):
+                        snap_to_rolling(tr, rot, i, prm.radius)
+                        rolling[i] = True
+                v2 = tr[1, i, 0] * tr[1, i, 0] + tr[1, i, 1] * tr[1, i, 1]
+                if not v2 <= prm.vmax_dt2:
+                    if v2 != v2:
+                        return NOT_FINITE, s, i, v2
+                    return RUNAWAY, s, i, math.sqrt(v2) * prm.inv_dt
+                if PERIODIC:
+                    if tr[0, i, 1] >= period:
+                        tr[0, i, 1] -= period
+                        image[i] += 1
+                    elif tr[0, i, 1] < 0.0:
+                        tr[0, i, 1] += period
+                        image[i] -= 1
+                if PAIRS:
+                    dx = tr[0, i, 0] - ref_pos[i, 0]
+                    dy = tr[0, i, 1] + image[i] * period - ref_pos[i, 1]
+                    if dx * dx + dy * dy > prm.half_skin2:
+                        stale[0] = True
+        return DONE, nsteps, -1, 0.0
+
+    return run_steps

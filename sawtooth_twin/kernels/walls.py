@@ -1,0 +1,107 @@
+"""Sphere-wall loop: segments and vertices of the wall polylines, looked up by side and y bin."""
+import math
+from collections import namedtuple
+
+from ..jit import inline_kernel
+from .contact import hertz_force
+
+WallArrays = namedtuple("WallArrays", [
+    "seg_a", "seg_e", "seg_n", "seg_len", "vert_p", "vert_e1", "vert_e2",
+    "seg_start", "seg_items", "vert_start", "vert_items", "x_near"])
+WallArrays.__doc__ = """Walls laid out for :func:`wall_forces`.
+
+seg_a: (m, 2) [m] segment starts; seg_e, seg_n: (m, 2) unit direction and normal; seg_len: (m,)
+[m]; vert_p: (k, 2) [m] interior polyline vertices; vert_e1, vert_e2: (k, 2) unit directions from
+each vertex along its two segments. Lookup lists are CSR over 2 * nbins slots (slot = side * nbins
++ y bin, side 0 for x >= 0): seg_start (2 nbins + 1,), seg_items; vert_start, vert_items.
+x_near: (2 nbins,) [m] no listed wall point of a slot has |x| below it."""
+
+
+@inline_kernel
+def wall_forces(pos, vel, force, walls, inv_bin, radius, k_n, gamma_m, inv_d,
+                track, wall_since, step, events, n_events):
+    """Add the wall forces to ``force`` (n, 2) [N].
+
+    A sphere feels a segment where its centre projects inside it, and a vertex only where it
+    projects outside both segments meeting there, so a corner is never felt twice. Spheres
+    farther than a radius from every wall point of their slot are skipped at once. With
+    ``track``, ``wall_since`` (n,) holds the step at which each sphere's wall contact began (-1:
+    none), and the end of a contact is written to ``events`` (cap, 5) as (i, first step in
+    contact, first step apart, vx, vy). Returns (largest overlap [m], its particle).
+    """
+    n = pos.shape[0]
+    nbins = walls.x_near.shape[0] // 2
+    r2 = radius * radius
+    worst = 0.0
+    worst_i = -1
+    for i in range(n):
+        px = pos[i, 0]
+        py = pos[i, 1]
+        b = min(max(int(py * inv_bin), 0), nbins - 1)
+        if px < 0.0:
+            b += nbins
+        touching = False
+        if abs(px) + radius > walls.x_near[b]:
+            vx = vel[i, 0]
+            vy = vel[i, 1]
+            fx = 0.0
+            fy = 0.0
+            for q in range(walls.seg_start[b], walls.seg_start[b + 1]):
+                s = walls.seg_items[q]
+                rx = px - walls.seg_a[s, 0]
+                ry = py - walls.seg_a[s, 1]
+                h = rx * walls.seg_n[s, 0] + ry * walls.seg_n[s, 1]
+                if h >= radius or h <= -radius:
+                    continue
+                t = rx * walls.seg_e[s, 0] + ry * walls.seg_e[s, 1]
+                if t <= 0.0 or t >= walls.seg_len[s]:
+                    continue
+                sign = 1.0 if h > 0.0 else -1.0
+                nx = sign * walls.seg_n[s, 0]
+                ny = sign * walls.seg_n[s, 1]
+                overlap = radius - abs(h)
+                f = hertz_force(overlap, -(vx * nx + vy * ny), k_n, gamma_m, inv_d)
+                fx += f * nx
+                fy += f * ny
+                touching = True
+                if overlap > worst:
+                    worst = overlap
+                    worst_i = i
+            for q in range(walls.vert_start[b], walls.vert_start[b + 1]):
+                v = walls.vert_items[q]
+                rx = px - walls.vert_p[v, 0]
+                ry = py - walls.vert_p[v, 1]
+                d2 = rx * rx + ry * ry
+                if d2 >= r2 or d2 == 0.0:
+                    continue
+                if (rx * walls.vert_e1[v, 0] + ry * walls.vert_e1[v, 1] > 0.0 or
+                        rx * walls.vert_e2[v, 0] + ry * walls.vert_e2[v, 1] > 0.0):
+                    continue
+                dist = math.sqrt(d2)
+                nx = rx / dist
+                ny = ry / dist
+                overlap = radius - dist
+                f = hertz_force(overlap, -(vx * nx + vy * ny), k_n, gamma_m, inv_d)
+                fx += f * nx
+                fy += f * ny
+                touching = True
+                if overlap > worst:
+                    worst = overlap
+                    worst_i = i
+            force[i, 0] += fx
+            force[i, 1] += fy
+        if track:
+            if touching:
+                if wall_since[i] < 0:
+                    wall_since[i] = step
+            elif wall_since[i] >= 0:
+                k = n_events[0]
+                if k < events.shape[0]:
+                    events[k, 0] = i
+                    events[k, 1] = wall_since[i]
+                    events[k, 2] = step
+                    events[k, 3] = vel[i, 0]
+                    events[k, 4] = vel[i, 1]
+                    n_events[0] = k + 1
+                wall_since[i] = -1
+    return worst, worst_i

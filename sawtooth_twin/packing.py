@@ -1,0 +1,431 @@
+"""Dense packing of one channel cell: the sites that define ``max_per_cell`` (and so phi_c).
+
+A packing of cell 0 (centres with y in [0, L), L = ``channel.cell_length``) is valid when every
+centre is at least the radius R from every wall (``clearance(p) >= R``) and every pair of centres,
+periodic images along y with period L included, is at least 2R apart: the cell's packing then
+tiles the whole corridor.
+
+straight channel: analytic hexagonal rows, the best of the two lattice orientations (rows along
+the axis or across it), each made commensurate with the period.
+
+sawtooth channel: "grow and compress" (a Lubachevsky-Stillinger-like swelling). For a candidate
+count N, random centres are relaxed with L-BFGS-B on the soft overlap energy
+
+    E = sum_pairs max(0, 2r - r_ij)^2 + sum_i sum_segments max(0, r - d_ik)^2
+
+(pairs with their periodic images; d_ik the distance of centre i to wall segment k, see
+``_Cell.energies``), and r is raised step by step, warm-started, while E still relaxes to zero.
+N fits when r reaches R (times 1 + 1e-6); the packing is then verified strictly. Counts are
+tried upwards from an area-based guess (downwards if that already fails) until no seeded
+restart fits. The result is deterministic: every restart has a fixed seed.
+"""
+from __future__ import annotations
+
+import math
+from contextlib import contextmanager
+from dataclasses import replace
+from functools import lru_cache
+from typing import Callable, Iterator
+
+import numpy as np
+from scipy.optimize import minimize
+from threadpoolctl import threadpool_limits
+
+from .scene import Channel
+
+# The final relaxation uses r = R (1 + _SAFETY): the packing is then strictly valid at R with
+# room for round-off, and the sites never sit exactly in contact.
+_SAFETY = 1e-6
+# Relaxed energy [R^2] below which a configuration counts as overlap-free. sqrt(_E_TOL) = 1e-8 R
+# is far below the safety margin, so an accepted configuration always passes the strict check.
+_E_TOL = 1e-16
+_ROUND_OFF = 1e-12  # relative slack of the validity check, for exact lattice contacts
+_SEED = 0x5A77  # fixed: the packing (and so a scene's capacity) must not change between runs
+_RESTARTS = 8  # seeded restarts before a count is declared not to fit
+_R_START = 0.5  # initial radius [R]: random centres are then nearly free of overlaps
+# Relative radius increments of the swelling: the first, the widest, and the narrowest before a
+# configuration counts as jammed (its largest radius is then known to about _STEP_MIN).
+_STEP0, _STEP_MAX, _STEP_MIN = 0.04, 0.08, 5e-3
+# A relaxation has jammed when its energy fell by less than _JAM_DROP (relative) over the last
+# _JAM_WINDOW iterations.
+_JAM_WINDOW, _JAM_DROP = 10, 1e-2
+_START_FRACTION = 0.65  # first count tried: this fraction of (cell area) / (pi R^2)
+
+
+def cell_packing(channel: Channel, radius: float,
+                 clearance: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+    """(n, 2) [m] sphere centres of a dense packing of ONE cell (cell 0, y in [0, L) with
+    L = channel.cell_length), as many spheres as the method can fit.
+
+    radius [m]: sphere radius R. clearance: (k, 2) [m] points -> (k,) [m] signed distance to the
+    nearest wall (negative outside), L-periodic in y. The result satisfies clearance >= R and
+    all pair distances (y-periodic images with period L included) >= 2R; it is checked against
+    ``clearance`` and a ValueError is raised if that callable disagrees with the channel's walls.
+    Results are cached per (channel, radius); the returned array is a fresh copy.
+    """
+    if channel.shape == "straight":
+        sites = _straight_packing(float(channel.width), float(channel.length), float(radius))
+    elif channel.shape == "sawtooth":
+        sites = _sawtooth_packing(channel, float(radius))
+    else:
+        raise ValueError(f"unknown channel shape {channel.shape!r}")
+    sites = np.array(sites, dtype=np.float64)  # copy: the cached array stays untouched
+    problem = packing_violation(sites, channel.cell_length, radius, clearance)
+    if problem:
+        raise ValueError(f"cell_packing: the packing is not valid for the given clearance: "
+                         f"{problem}")
+    return sites
+
+
+def packing_violation(sites: np.ndarray, period: float, radius: float,
+                      clearance: Callable[[np.ndarray], np.ndarray]) -> str:
+    """'' if ``sites`` (n, 2) [m] is a valid packing of spheres of ``radius`` [m] in a cell of
+    length ``period`` [m] (y-periodic), else a description of the first violation found.
+
+    Exact contacts count as valid up to round-off (relative 1e-12): the straight channel's
+    lattice touches the walls and its neighbours exactly.
+    """
+    if len(sites) == 0:
+        return ""
+    lo = 1.0 - _ROUND_OFF
+    if np.any(sites[:, 1] < 0.0) or np.any(sites[:, 1] >= period):
+        return "a centre has y outside [0, L)"
+    if period < 2.0 * radius * lo:
+        return f"the cell length {period:g} m is shorter than a diameter: a sphere meets its image"
+    c = clearance(sites)
+    i = int(np.argmin(c))
+    if c[i] < radius * lo:
+        return f"site {i} is {c[i]:.9g} m from a wall (radius {radius:g} m)"
+    if len(sites) == 1:
+        return ""
+    d = sites[:, None, :] - sites[None, :, :]
+    d[..., 1] -= period * np.round(d[..., 1] / period)
+    # Besides the minimum image, the images one period further matter when L < 4R.
+    r2 = np.min([d[..., 0] ** 2 + (d[..., 1] + k * period) ** 2 for k in (-1, 0, 1)], axis=0)
+    np.fill_diagonal(r2, np.inf)
+    i, j = np.unravel_index(np.argmin(r2), r2.shape)
+    if r2[i, j] < (2.0 * radius * lo) ** 2:
+        return (f"sites {min(i, j)} and {max(i, j)} are {math.sqrt(r2[i, j]):.9g} m apart "
+                f"(diameter {2 * radius:g} m)")
+    return ""
+
+
+# ----------------------------------------------------------------------------- straight channel
+
+@lru_cache(maxsize=64)
+def _straight_packing(width: float, length: float, radius: float) -> np.ndarray:
+    """Hexagonal rows [m] between flat walls at x = +-width/2 [m], periodic over ``length`` [m]:
+    the best of rows along the axis and rows across it, each commensurate with the period."""
+    span = width - 2.0 * radius  # room for the centres across the channel
+    if span < 0.0 or length < 2.0 * radius:
+        return np.zeros((0, 2))
+    cands = [_rows_along_y(span, length, radius, n)
+             for n in range(1, int(length / (2.0 * radius) * (1 + 1e-12)) + 1)]
+    cands += [_rows_across(span, length, radius, m)
+              for m in range(1, int(length / radius * (1 + 1e-12)) + 1)]
+    out = max(cands, key=len).copy()  # first of the largest: deterministic
+    out[:, 1] = np.mod(out[:, 1], length)
+    out[out[:, 1] >= length, 1] = 0.0  # np.mod can round up to exactly L
+    out = out[np.lexsort((out[:, 0], out[:, 1]))]
+    out.setflags(write=False)
+    return out
+
+
+def _fit(extent: float, spacing: float) -> int:
+    """How many points, ``spacing`` apart, fit in [0, extent] (exact fits count)."""
+    return int(math.floor(extent / spacing * (1.0 + 1e-12))) + 1 if extent >= 0.0 else 0
+
+
+def _rows_along_y(span: float, length: float, radius: float, n: int) -> np.ndarray:
+    """Rows parallel to the axis with n spheres each, spaced a = L/n >= 2R so that a row closes
+    on itself over the period; neighbouring rows are staggered by a/2 and as close as that
+    allows. ``span`` [m]: the x range open to centres."""
+    a = length / n
+    # Adjacent rows: dx^2 + (a/2)^2 >= (2R)^2; rows two apart share their y values: dx >= R.
+    dx = max(math.sqrt(max(4.0 * radius ** 2 - a ** 2 / 4.0, 0.0)), radius)
+    rows = _fit(span, dx)
+    x0 = -0.5 * (rows - 1) * dx  # the block of rows is centred across the channel
+    pts = [(x0 + k * dx, (k % 2) * a / 2.0 + j * a) for k in range(rows) for j in range(n)]
+    return np.array(pts, dtype=np.float64).reshape(-1, 2)
+
+
+def _rows_across(span: float, length: float, radius: float, m: int) -> np.ndarray:
+    """m rows perpendicular to the axis, b = L/m apart; in-row spacing c >= 2R. Rows closer
+    than 2R alternate by c/2 (with c widened until neighbours are 2R apart), which needs an
+    even m to close over the period and b >= R (rows two apart share their x values)."""
+    b = length / m
+    if b >= 2.0 * radius:
+        c, stagger = 2.0 * radius, False
+    elif m % 2 == 0 and b >= radius:
+        c, stagger = max(2.0 * radius, 2.0 * math.sqrt(4.0 * radius ** 2 - b ** 2)), True
+    else:
+        return np.zeros((0, 2))
+    offsets = (0.0, c / 2.0) if stagger else (0.0,)
+    counts = [_fit(span - off, c) for off in offsets]
+    # Centre the whole pattern: its x extent runs from 0 to the last centre of either row kind.
+    extent = max(off + (cnt - 1) * c for off, cnt in zip(offsets, counts) if cnt > 0)
+    x0 = -0.5 * extent
+    pts = [(x0 + offsets[k % len(offsets)] + j * c, k * b)
+           for k in range(m) for j in range(counts[k % len(offsets)])]
+    return np.array(pts, dtype=np.float64).reshape(-1, 2)
+
+
+# ----------------------------------------------------------------------------- sawtooth channel
+
+@contextmanager
+def _single_thread_blas() -> Iterator[None]:
+    """Run the block with one BLAS thread: L-BFGS-B calls BLAS on tiny matrices, and a
+    multi-threaded OpenBLAS then spends milliseconds per call waking its threads."""
+    with threadpool_limits(limits=1, user_api="blas"):
+        yield
+
+
+class _Cell:
+    """Soft-sphere model of one periodic sawtooth cell, lengths in units of the radius R.
+
+    Works on a batch of K independent configurations at once (the seeded restarts): for such
+    small systems numpy's per-call overhead dominates, so K restarts cost little more than one.
+    The walls come from ``geometry._build_walls`` on a three-cell copy of the channel, and
+    centres are moved into its middle cell, so the nearest wall point is among the segments
+    whatever the shift (the geometry is L-periodic: this changes no distance).
+    """
+
+    def __init__(self, ch: Channel, radius: float) -> None:
+        from .geometry import _build_walls, _right_profile  # geometry imports us lazily
+
+        self.ch, self.R = ch, radius
+        self.L = ch.cell_length / radius
+        walls = _build_walls(replace(ch, cells=3), radius)
+        a, e, ln = walls.seg_a / radius, walls.seg_e, walls.seg_len / radius
+        b = a + ln[:, None] * e
+        # Only segments that can be within reach of a centre in the middle cell (radii up to
+        # 1.25 R are probed; 2 R is margin).
+        keep = (np.maximum(a[:, 1], b[:, 1]) >= self.L - 2.0) & \
+               (np.minimum(a[:, 1], b[:, 1]) <= 2.0 * self.L + 2.0)
+        self.ax, self.ay = a[keep, 0], a[keep, 1]
+        self.ex, self.ey = e[keep, 0], e[keep, 1]
+        self.seg_len = ln[keep]
+        self._profile = _right_profile
+        self.shift_m = ch.shift * ch.cell_length
+        self.x_max = float(np.max(np.abs(a[:, 0])))
+        self._eye: dict[int, np.ndarray] = {}
+        # The minimum image suffices while L > 4r; shorter cells also need the next images.
+        self.images = (-1, 0, 1) if self.L < 4.0 * 1.25 else (0,)
+
+    # --- energy ------------------------------------------------------------------------------
+    def _to_segments(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Vectors (dx, dy) from the nearest point of every segment to each centre (x, y) [R]
+        (any equal shapes; a trailing segment axis is added), their squared lengths, and the
+        geometry's inside test of the centres."""
+        y = np.mod(y, self.L) + self.L  # into the middle cell of the three
+        rx = x[..., None] - self.ax
+        ry = y[..., None] - self.ay
+        t = np.minimum(np.maximum(rx * self.ex + ry * self.ey, 0.0), self.seg_len)
+        dx = rx - t * self.ex
+        dy = ry - t * self.ey
+        return dx, dy, dx * dx + dy * dy, self._inside(x, y)
+
+    def clearance(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Signed distance [R] of centres (x, y) [R] to the nearest wall (negative outside)."""
+        _, _, d2, inside = self._to_segments(x, y)
+        return np.where(inside, 1.0, -1.0) * np.sqrt(d2.min(axis=-1))
+
+    def _inside(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """The geometry's own inside test (as in ``geometry.wall_clearance``), in units of R."""
+        ym = y * self.R
+        return (x * self.R < self._profile(self.ch, ym)) & \
+            (x * self.R > -self._profile(self.ch, ym - self.shift_m))
+
+    def energies(self, p: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Soft overlap energy [R^2] of each configuration p (K, n, 2) [R] at its radius r (K,)
+        [R], and the gradient (K, n, 2).
+
+        Wall term: a centre inside the channel pays max(0, r - d_k)^2 for EVERY segment k, not
+        just the nearest. It vanishes exactly where the clearance is >= r, like the nearest-wall
+        form, but is smooth where a sphere touches two faces (a corner), which the minimum of
+        the distances is not; L-BFGS-B's line search fails on such kinks. A centre outside the
+        channel (rare: the swelling starts from inside) pays (r + d_nearest)^2 and is pulled
+        back through the nearest wall.
+        """
+        K, n, _ = p.shape
+        x, y = p[..., 0], p[..., 1]
+        rr = r[:, None]
+        dx, dy, d2, inside = self._to_segments(x, y)
+        dist = np.sqrt(d2)
+        ov = np.where(inside[..., None], np.maximum(rr[..., None] - dist, 0.0), 0.0)
+        e = (ov * ov).sum(axis=(1, 2))
+        f = -2.0 * ov / np.maximum(dist, 1e-300)
+        g = np.empty_like(p)
+        g[..., 0] = (f * dx).sum(axis=-1)
+        g[..., 1] = (f * dy).sum(axis=-1)
+        if not inside.all():
+            kb, ib = np.nonzero(~inside)
+            near = np.argmin(d2[kb, ib], axis=-1)
+            dn = dist[kb, ib, near]
+            wo = rr[kb, 0] + dn
+            e += np.bincount(kb, wo * wo, K)
+            s = 2.0 * wo / np.maximum(dn, 1e-300)
+            g[kb, ib, 0] = s * dx[kb, ib, near]
+            g[kb, ib, 1] = s * dy[kb, ib, near]
+        if n > 1:
+            if n not in self._eye:
+                self._eye[n] = np.eye(n) * 1e6  # keeps a centre from pairing with itself
+            dx = x[:, :, None] - x[:, None, :]
+            dy0 = y[:, :, None] - y[:, None, :]
+            dy0 -= self.L * np.floor(dy0 / self.L + 0.5)  # minimum image along y
+            for img in self.images:
+                dy = dy0 + img * self.L if img else dy0
+                dist = np.sqrt(dx * dx + dy * dy + self._eye[n])
+                ov = np.maximum(2.0 * rr[..., None] - dist, 0.0)
+                # Each pair appears twice in the full matrix: E counts it once, and row i of
+                # the gradient is dE/dp_i = sum_j -2 ov_ij (p_i - p_j) / r_ij.
+                e = e + 0.5 * (ov * ov).sum(axis=(1, 2))
+                f = -2.0 * ov / dist
+                g[..., 0] += (f * dx).sum(axis=2)
+                g[..., 1] += (f * dy).sum(axis=2)
+        return e, g
+
+    # --- relaxation and swelling ---------------------------------------------------------------
+    def relax(self, p: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Minimise every configuration p (K, n, 2) [R] at its radius r (K,) [R] with one
+        L-BFGS-B run on the (separable) sum; returns (p, energies (K,))."""
+        e0, _ = self.energies(p, r)
+        if np.all(e0 <= _E_TOL):
+            return p, e0
+        shape = p.shape
+        last: dict[str, np.ndarray] = {}
+
+        def fun(z: np.ndarray) -> tuple[float, np.ndarray]:
+            e, g = self.energies(z.reshape(shape), r)
+            last["z"], last["e"] = z.copy(), e  # L-BFGS-B may reuse the array of z
+            return float(e.sum()), g.ravel()
+
+        hist: list[np.ndarray] = []
+
+        def stop(intermediate_result) -> None:
+            # Stop when every configuration is (numerically) free of overlaps or has stalled
+            # above zero (jammed: no number of iterations will bring it to zero).
+            z = intermediate_result.x
+            e = last["e"] if np.array_equal(z, last["z"]) else self.energies(z.reshape(shape), r)[0]
+            hist.append(e)
+            if np.all(e <= _E_TOL):
+                raise StopIteration
+            if len(hist) > _JAM_WINDOW:
+                stalled = hist[-1 - _JAM_WINDOW] - e < _JAM_DROP * e
+                if np.all((e <= _E_TOL) | stalled):
+                    raise StopIteration
+
+        # ftol = 0: near jamming the energy is tiny and L-BFGS-B's test on its relative decrease
+        # would stop far too early; the callback decides instead.
+        res = minimize(fun, p.ravel(), jac=True, method="L-BFGS-B", callback=stop,
+                       options={"maxiter": 3000, "ftol": 0.0, "gtol": 1e-14})
+        q = res.x.reshape(shape)
+        return q, self.energies(q, r)[0]
+
+    def random_points(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """n uniform random centres (n, 2) [R] inside the cell (overlaps allowed)."""
+        out = np.zeros((0, 2))
+        for _ in range(100):
+            cand = np.column_stack([rng.uniform(-self.x_max, self.x_max, 4 * n),
+                                    rng.uniform(0.0, self.L, 4 * n)])
+            out = np.concatenate([out, cand[self.clearance(cand[:, 0], cand[:, 1]) > 0.0]])
+            if len(out) >= n:
+                return out[:n]
+        raise ValueError("cell_packing: the cell has no room inside its walls")
+
+    def grow(self, n: int, seeds: list[int], r_stop: float, first_only: bool,
+             step_min: float = _STEP_MIN) -> tuple[np.ndarray, np.ndarray]:
+        """Swell n spheres from random centres, one configuration per seed.
+
+        Each configuration's radius grows by a relative step that widens after a success and
+        narrows after a jam (relaxation back from its last overlap-free state). A configuration
+        stops at ``r_stop`` or when its step falls below ``step_min`` (jammed). With ``first_only``
+        everything stops as soon as one reaches ``r_stop``. Returns (centres (K, n, 2) [R],
+        largest overlap-free radius (K,) [R]).
+        """
+        K = len(seeds)
+        p = np.stack([self.random_points(n, np.random.default_rng([_SEED, n, s])) for s in seeds])
+        r = np.full(K, _R_START)
+        for _ in range(20):
+            p, e = self.relax(p, r)
+            crowded = e > _E_TOL
+            if not crowded.any():
+                break
+            r[crowded] *= 0.7  # a crowded cell: begin smaller
+        else:
+            return p, np.zeros(K)
+        step = np.full(K, _STEP0)
+        active = np.ones(K, dtype=bool)
+        while active.any():
+            idx = np.flatnonzero(active)
+            r_new = np.minimum(r[idx] * (1.0 + step[idx]), r_stop)
+            q, e = self.relax(p[idx], r_new)
+            ok = e <= _E_TOL
+            p[idx[ok]], r[idx[ok]] = q[ok], r_new[ok]
+            step[idx[ok]] = np.minimum(step[idx[ok]] * 1.5, _STEP_MAX)
+            step[idx[~ok]] *= 0.35  # jammed: retry from the last free state, smaller step
+            done = r >= r_stop
+            if first_only and done.any():
+                break
+            active = ~done & (step >= step_min)
+        return p, r
+
+    def to_sites(self, p: np.ndarray) -> np.ndarray:
+        """Centres (n, 2) [R] -> sites [m] with y wrapped into [0, L), in a stable (y, x) order."""
+        s = p * self.R
+        s[:, 1] = np.mod(s[:, 1], self.ch.cell_length)
+        s[s[:, 1] >= self.ch.cell_length, 1] = 0.0  # np.mod can round up to exactly L
+        return s[np.lexsort((s[:, 0], s[:, 1]))]
+
+
+def _try_count(cell: _Cell, n: int) -> np.ndarray | None:
+    """A strictly valid packing [m] of n spheres in the cell, or None if no restart fits."""
+    from .geometry import _build_walls, wall_clearance
+
+    ch, R = cell.ch, cell.R
+    walls = _build_walls(ch, R)
+    p, r = cell.grow(n, list(range(_RESTARTS)), 1.0 + _SAFETY, first_only=True)
+    for k in np.flatnonzero(r >= 1.0 + _SAFETY):  # lowest seed first: deterministic
+        sites = cell.to_sites(p[k])
+        if not packing_violation(sites, ch.cell_length, R, lambda q: wall_clearance(ch, walls, q)):
+            return sites
+    return None
+
+
+def max_radius(channel: Channel, radius: float, n: int, restarts: int = _RESTARTS) -> float:
+    """Largest sphere radius [m] (to ~0.1 %) at which the swelling method fits n spheres in one
+    sawtooth cell, probed up to 1.25 * radius [m]: a diagnostic for calibrations (how far a
+    count is from fitting, or how much room it has)."""
+    cell = _Cell(channel, radius)
+    with _single_thread_blas():
+        _, r = cell.grow(n, list(range(restarts)), 1.25, first_only=False, step_min=1e-3)
+    return float(r.max()) * radius
+
+
+@lru_cache(maxsize=64)
+def _sawtooth_packing(ch: Channel, radius: float) -> np.ndarray:
+    """The densest packing [m] the swelling search finds for one sawtooth cell."""
+    cell = _Cell(ch, radius)
+    if cell.L < 2.0:  # a sphere would overlap its own periodic image
+        return np.zeros((0, 2))
+    # Start below what the area allows (the sharp tooth corners waste room: dense cells reach
+    # about 0.75 of the cell area over the sphere area), go up while a count fits, down if even
+    # the start does not.
+    area = (ch.passage_width + ch.depth) * ch.cell_length  # the mean wall profile is w/2 + h/2
+    n = max(1, int(_START_FRACTION * area / (math.pi * radius ** 2)))
+    with _single_thread_blas():
+        best = _try_count(cell, n)
+        if best is None:
+            while n > 1 and best is None:
+                n -= 1
+                best = _try_count(cell, n)
+            if best is None:
+                best = np.zeros((0, 2))
+        else:
+            while True:
+                nxt = _try_count(cell, n + 1)
+                if nxt is None:
+                    break
+                best, n = nxt, n + 1
+    best.setflags(write=False)
+    return best

@@ -1,0 +1,33 @@
+"""Scene -> Plan: which terms exist. The kernel factory builds from the Plan, nothing else."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .scene import Scene
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The compile-time shape of a scene: absent terms are absent code in the kernel.
+
+    method: integrator name; pairs: sphere-sphere contacts; walls: side walls; base: Kondic
+    friction with spin; drive: inertial shaking force; periodic: the corridor wraps along y;
+    observe: record contact events (contact durations, post-collision angles).
+    """
+    method: str
+    pairs: bool
+    walls: bool
+    base: bool
+    drive: bool
+    periodic: bool
+    observe: bool
+
+    @classmethod
+    def of(cls, scene: Scene, *, observe: bool = True) -> "Plan":
+        return cls(method=scene.integrator.method,
+                   pairs=scene.particle_contacts is not None and scene.particles.count > 1,
+                   walls=scene.channel is not None,
+                   base=scene.base is not None,
+                   drive=scene.drive is not None,
+                   periodic=scene.channel is not None,
+                   observe=observe)

@@ -1,0 +1,38 @@
+"""Where the installed package finds its data (scenes, parameters)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .errors import SceneError
+
+PACKAGE = "sawtooth_twin"
+
+
+def config_dirs() -> list[Path]:
+    """Candidate ``config/`` folders: the source checkout's, then the installed share folder
+    (``<prefix>/share/sawtooth_twin/config``, as ``setup.py`` installs it for ament)."""
+    dirs = [Path(__file__).resolve().parent.parent / "config",
+            Path(sys.prefix) / "share" / PACKAGE / "config"]
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        dirs.append(Path(get_package_share_directory(PACKAGE)) / "config")
+    except Exception:  # not installed through ament: the other folders suffice
+        pass
+    return [d for d in dirs if d.is_dir()]
+
+
+def find_scene(name_or_path: str | Path) -> Path:
+    """A scene file: an existing path, or the name (with or without .yaml) of a file in
+    ``config/scenes``."""
+    path = Path(name_or_path)
+    if path.is_file():
+        return path
+    stem = path.name[:-5] if path.name.endswith(".yaml") else path.name
+    for d in config_dirs():
+        candidate = d / "scenes" / f"{stem}.yaml"
+        if candidate.is_file():
+            return candidate
+    known = sorted({p.stem for d in config_dirs() for p in (d / "scenes").glob("*.yaml")})
+    raise SceneError(f"no scene {str(name_or_path)!r}: not a file, and not one of the named "
+                     f"scenes {', '.join(known) or '(none installed)'}")

@@ -1,0 +1,372 @@
+"""Scene files: YAML or dict -> frozen dataclasses in SI units, with every check of bad input.
+
+A block that is absent from the scene is ``None`` here, and the engine compiles no code for it
+(see ``plan.py``). Degrees exist only in keys ending in ``_deg``; they are converted once, here.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+import yaml
+
+from .errors import SceneError
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML follows YAML 1.1, where ``1.0e4`` and ``1e+4`` are strings; accept YAML 1.2 floats."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)?
+                   |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                   |[-+]?\.(?:inf|Inf|INF)
+                   |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."),
+)
+
+
+@dataclass(frozen=True)
+class Particles:
+    """Equal spheres. ``count`` is always resolved; explicit initial state is optional.
+
+    radius [m], density [kg/m^3], tracer_fraction [-]; positions, velocities: (n, 2) [m], [m/s];
+    spins: (n, 2) [rad/s] (horizontal components w_x, w_y).
+    """
+    radius: float
+    density: float
+    count: int | None = None
+    fill: float | None = None
+    tracer_fraction: float = 0.0
+    positions: np.ndarray | None = field(default=None, compare=False)
+    velocities: np.ndarray | None = field(default=None, compare=False)
+    spins: np.ndarray | None = field(default=None, compare=False)
+
+    @property
+    def diameter(self) -> float:
+        return 2.0 * self.radius
+
+    @property
+    def mass(self) -> float:
+        """[kg]"""
+        return self.density * 4.0 / 3.0 * math.pi * self.radius ** 3
+
+    @property
+    def inertia(self) -> float:
+        """Moment of inertia of a solid sphere [kg m^2]."""
+        return 0.4 * self.mass * self.radius ** 2
+
+
+@dataclass(frozen=True)
+class ContactLaw:
+    """Hertz with viscoelastic damping: k_n [N/m], gamma_n [1/s]."""
+    k_n: float
+    gamma_n: float
+
+
+@dataclass(frozen=True)
+class Base:
+    """Kondic base friction: mu_s, mu_d [-], gravity [m/s^2]."""
+    mu_s: float
+    mu_d: float
+    gravity: float
+
+
+@dataclass(frozen=True)
+class Drive:
+    """Container displacement X(t) = -amplitude cos(2 pi frequency t): amplitude [m], frequency [Hz]."""
+    amplitude: float
+    frequency: float
+
+
+@dataclass(frozen=True)
+class Channel:
+    """Periodic corridor along y. Lengths [m], angles [rad].
+
+    sawtooth: ``cells`` cells of length L = depth (tan beta + tan alpha), passage width w, tooth
+    depth h; the left wall is shifted along y by shift * L. straight: flat walls ``width`` apart,
+    periodic over ``length``.
+    """
+    shape: str
+    cells: int = 1
+    passage_width: float = 0.0
+    depth: float = 0.0
+    alpha: float = 0.0
+    beta: float = 0.0
+    shift: float = 0.0
+    width: float = 0.0
+    length: float = 0.0
+
+    @property
+    def cell_length(self) -> float:
+        """L [m]."""
+        if self.shape == "straight":
+            return self.length
+        return self.depth * (math.tan(self.beta) + math.tan(self.alpha))
+
+    @property
+    def period(self) -> float:
+        """Periodic length of the whole corridor [m]."""
+        return self.cells * self.cell_length
+
+
+@dataclass(frozen=True)
+class Integrator:
+    """method: 'gear5' or 'verlet'; dt [s]."""
+    method: str
+    dt: float
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene in SI units. ``None`` blocks are absent from the simulation."""
+    seed: int
+    particles: Particles
+    integrator: Integrator
+    particle_contacts: ContactLaw | None = None
+    wall_contacts: ContactLaw | None = None
+    base: Base | None = None
+    drive: Drive | None = None
+    channel: Channel | None = None
+
+    @classmethod
+    def from_yaml(cls, path: str | Path) -> "Scene":
+        path = Path(path)
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise SceneError(f"cannot read scene file {path}: {exc.strerror}") from exc
+        try:
+            data = yaml.load(text, Loader=_Loader)
+        except yaml.YAMLError as exc:
+            raise SceneError(f"{path}: not valid YAML: {exc}") from exc
+        return cls.from_dict(data if data is not None else {})
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> "Scene":
+        return _parse_scene(data)
+
+    def with_changes(self, **blocks: Any) -> "Scene":
+        """A copy with whole blocks replaced (dataclasses or None); re-validated."""
+        return _validate(replace(self, **blocks))
+
+
+# ----------------------------------------------------------------------------- parsing helpers
+
+INTEGRATORS = ("gear5", "verlet")
+SHAPES = ("sawtooth", "straight")
+_TOP_KEYS = ("seed", "particles", "contacts", "base", "drive", "channel", "integrator")
+
+
+def _check_keys(block: Any, where: str, allowed: tuple[str, ...]) -> Mapping[str, Any]:
+    if not isinstance(block, Mapping):
+        raise SceneError(f"{where}: expected a mapping with keys {', '.join(allowed)}, "
+                         f"got {type(block).__name__}")
+    unknown = [k for k in block if k not in allowed]
+    if unknown:
+        raise SceneError(f"{where}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
+    return block
+
+
+def _number(block: Mapping[str, Any], key: str, where: str, *, lo: float | None = None,
+            hi: float | None = None, lo_open: bool = False, default: float | None = None,
+            required: bool = True) -> float | None:
+    """Read a finite float in [lo, hi] (or (lo, hi] with ``lo_open``), naming the allowed range."""
+    name = f"{where}.{key}"
+    rng = (f"{'(' if lo_open else '['}{lo if lo is not None else '-inf'}, "
+           f"{hi if hi is not None else 'inf'}]")
+    if key not in block:
+        if required and default is None:
+            raise SceneError(f"{name} is missing; allowed range {rng}")
+        return default
+    value = block[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SceneError(f"{name} must be a number in {rng}, got {value!r}")
+    value = float(value)
+    ok = math.isfinite(value)
+    if ok and lo is not None:
+        ok = value > lo if lo_open else value >= lo
+    if ok and hi is not None:
+        ok = value <= hi
+    if not ok:
+        raise SceneError(f"{name} = {value!r} is outside the allowed range {rng}")
+    return value
+
+
+def _integer(block: Mapping[str, Any], key: str, where: str, *, lo: int, default: int | None = None
+             ) -> int | None:
+    name = f"{where}.{key}"
+    if key not in block:
+        return default
+    value = block[key]
+    if isinstance(value, bool) or not isinstance(value, int) or value < lo:
+        raise SceneError(f"{name} must be an integer >= {lo}, got {value!r}")
+    return int(value)
+
+
+def _array(block: Mapping[str, Any], key: str, where: str) -> np.ndarray | None:
+    if key not in block:
+        return None
+    try:
+        arr = np.array(block[key], dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise SceneError(f"{where}.{key} must be a list of [a, b] number pairs") from exc
+    if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) == 0:
+        raise SceneError(f"{where}.{key} must be a non-empty list of [a, b] pairs, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise SceneError(f"{where}.{key} contains a non-finite value")
+    return arr
+
+
+def _parse_scene(data: Mapping[str, Any]) -> Scene:
+    data = _check_keys(data, "scene", _TOP_KEYS)
+    seed = _integer(data, "seed", "scene", lo=0, default=0)
+
+    if "particles" not in data:
+        raise SceneError("scene.particles is missing: radius, density and fill, count or positions")
+    p = _check_keys(data["particles"], "particles",
+                    ("radius", "density", "fill", "count", "tracer_fraction",
+                     "positions", "velocities", "spins"))
+    given = [k for k in ("fill", "count", "positions") if k in p]
+    if len(given) != 1:
+        raise SceneError("particles: give exactly one of fill, count or positions "
+                         f"(got {', '.join(given) or 'none'})")
+    positions = _array(p, "positions", "particles")
+    particles = Particles(
+        radius=_number(p, "radius", "particles", lo=0.0, lo_open=True),
+        density=_number(p, "density", "particles", lo=0.0, lo_open=True),
+        fill=_number(p, "fill", "particles", lo=0.0, hi=1.0, lo_open=True, required=False),
+        count=_integer(p, "count", "particles", lo=1),
+        tracer_fraction=_number(p, "tracer_fraction", "particles", lo=0.0, hi=1.0, default=0.0),
+        positions=positions,
+        velocities=_array(p, "velocities", "particles"),
+        spins=_array(p, "spins", "particles"),
+    )
+
+    contacts = _check_keys(data.get("contacts", {}), "contacts", ("particle", "wall"))
+    laws = {}
+    for kind in ("particle", "wall"):
+        if kind in contacts:
+            c = _check_keys(contacts[kind], f"contacts.{kind}", ("k_n", "gamma_n"))
+            laws[kind] = ContactLaw(
+                k_n=_number(c, "k_n", f"contacts.{kind}", lo=0.0, lo_open=True),
+                gamma_n=_number(c, "gamma_n", f"contacts.{kind}", lo=0.0, default=0.0))
+
+    base = None
+    if "base" in data:
+        b = _check_keys(data["base"], "base", ("mu_s", "mu_d", "gravity"))
+        base = Base(mu_s=_number(b, "mu_s", "base", lo=0.0),
+                    mu_d=_number(b, "mu_d", "base", lo=0.0),
+                    gravity=_number(b, "gravity", "base", lo=0.0, lo_open=True, default=9.81))
+
+    drive = None
+    if "drive" in data:
+        d = _check_keys(data["drive"], "drive", ("amplitude", "frequency"))
+        drive = Drive(amplitude=_number(d, "amplitude", "drive", lo=0.0),
+                      frequency=_number(d, "frequency", "drive", lo=0.0))
+
+    channel = None
+    if "channel" in data:
+        c = _check_keys(data["channel"], "channel",
+                        ("shape", "cells", "passage_width", "depth", "alpha_deg", "beta_deg",
+                         "shift", "width", "length"))
+        shape = c.get("shape", "sawtooth")
+        if shape not in SHAPES:
+            raise SceneError(f"channel.shape = {shape!r}; allowed: {', '.join(SHAPES)}")
+        if shape == "sawtooth":
+            for key in ("width", "length"):
+                if key in c:
+                    raise SceneError(f"channel.{key} belongs to shape: straight; a sawtooth channel "
+                                     f"takes cells, passage_width, depth, alpha_deg, beta_deg, shift")
+            beta_deg = _number(c, "beta_deg", "channel", lo=0.0, hi=89.0, lo_open=True, default=72.0)
+            channel = Channel(
+                shape=shape,
+                cells=_integer(c, "cells", "channel", lo=1, default=10),
+                passage_width=_number(c, "passage_width", "channel", lo=0.0, lo_open=True),
+                depth=_number(c, "depth", "channel", lo=0.0, lo_open=True),
+                alpha=math.radians(_number(c, "alpha_deg", "channel", lo=0.0, hi=beta_deg,
+                                           default=0.0)),
+                beta=math.radians(beta_deg),
+                shift=_number(c, "shift", "channel", lo=0.0, hi=1.0, default=0.0))
+        else:
+            for key in ("passage_width", "depth", "alpha_deg", "beta_deg", "shift"):
+                if key in c:
+                    raise SceneError(f"channel.{key} belongs to shape: sawtooth; a straight channel "
+                                     f"takes width, length (and cells, default 1)")
+            channel = Channel(
+                shape=shape,
+                cells=_integer(c, "cells", "channel", lo=1, default=1),
+                width=_number(c, "width", "channel", lo=0.0, lo_open=True),
+                length=_number(c, "length", "channel", lo=0.0, lo_open=True))
+
+    integ = _check_keys(data.get("integrator", {}), "integrator", ("method", "dt"))
+    method = integ.get("method", "gear5")
+    if method not in INTEGRATORS:
+        raise SceneError(f"integrator.method = {method!r}; allowed: {', '.join(INTEGRATORS)}")
+    integrator = Integrator(method=method,
+                            dt=_number(integ, "dt", "integrator", lo=0.0, hi=1e-2, lo_open=True,
+                                       default=1e-5))
+
+    return _validate(Scene(seed=seed, particles=particles, integrator=integrator,
+                           particle_contacts=laws.get("particle"), wall_contacts=laws.get("wall"),
+                           base=base, drive=drive, channel=channel))
+
+
+def _validate(scene: Scene) -> Scene:
+    """Checks that span blocks; resolves ``particles.count``."""
+    from .geometry import channel_geometry  # geometry needs the dataclasses above
+
+    p, ch = scene.particles, scene.channel
+    if scene.base is not None and scene.base.mu_d > scene.base.mu_s:
+        raise SceneError(f"base.mu_d = {scene.base.mu_d} exceeds base.mu_s = {scene.base.mu_s}; "
+                         "allowed: 0 <= mu_d <= mu_s")
+    if ch is not None and scene.wall_contacts is None:
+        raise SceneError("a channel needs contacts.wall (k_n, gamma_n): without it spheres would "
+                         "pass through the side walls")
+    if ch is None and scene.wall_contacts is not None:
+        raise SceneError("contacts.wall is given but there is no channel block")
+
+    if ch is None:
+        if p.positions is None:
+            raise SceneError("particles.fill and particles.count need a channel; on an open plate "
+                             "give particles.positions")
+        count = len(p.positions)
+    else:
+        geom = channel_geometry(ch, p.radius)
+        if p.positions is not None:
+            count = len(p.positions)
+            geom.check_inside(p.positions)
+        elif p.fill is None:
+            count = p.count
+            if count > geom.capacity:
+                raise SceneError(f"particles.count = {count} exceeds the channel's capacity of "
+                                 f"{geom.capacity} spheres ({geom.max_per_cell} per cell); "
+                                 f"allowed: 1..{geom.capacity}")
+        else:  # a resolved count follows the fill again if the channel changed
+            count = max(1, round(p.fill * geom.capacity))
+    for key in ("velocities", "spins"):
+        arr = getattr(p, key)
+        if arr is not None and len(arr) != count:
+            raise SceneError(f"particles.{key} has {len(arr)} rows for {count} particles")
+    if p.positions is not None:
+        _check_no_overlap(p.positions, p.diameter, ch.period if ch is not None else None)
+    return replace(scene, particles=replace(p, count=count))
+
+
+def _check_no_overlap(pos: np.ndarray, diameter: float, period: float | None) -> None:
+    """Explicit positions must not overlap (brute force: only for given positions)."""
+    d = pos[:, None, :] - pos[None, :, :]
+    if period is not None:
+        d[..., 1] -= period * np.round(d[..., 1] / period)
+    r2 = np.einsum("ijk,ijk->ij", d, d)
+    np.fill_diagonal(r2, np.inf)
+    i, j = np.unravel_index(np.argmin(r2), r2.shape)
+    if r2[i, j] < diameter ** 2 * (1.0 - 1e-9):
+        raise SceneError(f"particles.positions: spheres {min(i, j)} and {max(i, j)} overlap "
+                         f"(centres {math.sqrt(r2[i, j]):.6g} m apart, diameter {diameter:.6g} m); "
+                         "allowed: centres at least one diameter apart")

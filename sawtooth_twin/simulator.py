@@ -1,0 +1,311 @@
+"""The Simulator: owns the state arrays, advances in chunks, runs the guards, fills observables."""
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+
+from . import stability
+from .errors import SceneError, SimulationUnstable
+from .geometry import ChannelGeometry, channel_geometry
+from .kernels import step as step_kernel
+from .kernels.integrators import STACK_DEPTH
+from .kernels.walls import WallArrays
+from .neighbours import SKIN_FRACTION, NeighbourList
+from .observables import (Estimate, contact_durations, drift_velocity, mean_estimate,
+                          post_collision_angles)
+from .plan import Plan
+from .scene import Drive, Scene
+from .state import State
+
+_KERNELS: dict[Plan, Callable] = {}
+# Stands in for the walls of a channel-less scene: its kernel has no wall code to read it.
+_NO_WALLS = WallArrays(*([np.zeros((0, 2))] * 3), np.zeros(0), *([np.zeros((0, 2))] * 3),
+                       *([np.zeros(1, np.int64)] * 4), np.zeros(2))
+
+
+def compiled_kernel(plan: Plan) -> Callable:
+    """The step kernel of ``plan``, compiled once per process (and cached on disk by numba)."""
+    if plan not in _KERNELS:
+        _KERNELS[plan] = step_kernel.make_step_kernel(plan)
+    return _KERNELS[plan]
+
+
+def initial_positions(scene: Scene, geom: ChannelGeometry | None,
+                      rng: np.random.Generator) -> np.ndarray:
+    """(n, 2) [m]: the scene's explicit positions, or n sites drawn at random (without
+    replacement) from the channel's dense packing, so any fill up to 1 places."""
+    p = scene.particles
+    if p.positions is not None:
+        return p.positions.copy()
+    sites = geom.all_sites()
+    return sites[np.sort(rng.choice(len(sites), size=p.count, replace=False))]
+
+
+class Simulator:
+    """Runs a :class:`Scene`.
+
+    Public arrays are copies in the container frame: ``positions`` (n, 2) [m] wrapped into the
+    periodic channel, ``unwrapped_positions`` (n, 2) [m], ``velocities`` (n, 2) [m/s], ``spins``
+    (n, 2) [rad/s] (w_x, w_y). ``time`` [s]. ``tracers``: (n,) bool.
+    """
+
+    def __init__(self, scene: Scene, *, observe: bool = True,
+                 sample_interval: float = 0.01) -> None:
+        stability.check_scene(scene)
+        self.scene = scene
+        self.plan = Plan.of(scene, observe=observe)
+        self.geometry = (channel_geometry(scene.channel, scene.particles.radius)
+                         if scene.channel is not None else None)
+        p = scene.particles
+        dt = scene.integrator.dt
+        self.dt = dt
+        n = p.count
+        rng = np.random.default_rng(scene.seed)
+        pos = initial_positions(scene, self.geometry, rng)
+        vel = p.velocities.copy() if p.velocities is not None else np.zeros((n, 2))
+        spin = p.spins.copy() if p.spins is not None else np.zeros((n, 2))
+        self.tracers = np.zeros(n, dtype=bool)
+        self.tracers[rng.permutation(n)[:round(p.tracer_fraction * n)]] = True
+
+        depth = STACK_DEPTH[scene.integrator.method]
+        trans = np.zeros((depth, n, 2))
+        rot = np.zeros((depth, n, 2))
+        trans[0] = pos
+        trans[1] = vel * dt
+        rot[1] = spin * dt
+        slip = vel + p.radius * np.stack([-spin[:, 1], spin[:, 0]], axis=1)
+        self.state = State(trans=trans, rot=rot, image=np.zeros(n, np.int64),
+                           rolling=np.hypot(slip[:, 0], slip[:, 1]) < 1e-9,
+                           slip_u=np.zeros((n, 2)), wall_since=np.full(n, -1, np.int64),
+                           step=np.zeros(1, np.int64))
+        if self.geometry is not None:
+            self.state.image[:] = np.floor_divide(pos[:, 1], self.geometry.period).astype(np.int64)
+            trans[0, :, 1] -= self.state.image * self.geometry.period
+        self._y0 = pos[:, 1].copy()
+        self.neighbours = NeighbourList.empty(n)
+        self._scratch = np.zeros((6, n, 2))  # kernel work arrays
+        cap = max(1 << 16, 4 * n * self.neighbours.nbr.shape[1])
+        self._pair_events = np.zeros((cap, 4))
+        self._wall_events = np.zeros((max(1 << 14, 4 * n), 5))
+        self._n_pair = np.zeros(1, np.int64)
+        self._n_wall = np.zeros(1, np.int64)
+        self._pair_log: list[np.ndarray] = []
+        self._wall_log: list[np.ndarray] = []
+        self._drive = np.zeros(4)  # amplitude [m], omega [rad/s], phase_ref [rad], step_ref
+        if scene.drive is not None:
+            self._drive[:2] = scene.drive.amplitude, 2 * math.pi * scene.drive.frequency
+        self._params = self._make_params(scene)
+        self._kernel = compiled_kernel(self.plan)
+        self.sample_steps = max(1, round(sample_interval / dt))
+        self._samples: list[tuple[float, float, float]] = []
+        self._advance(0)  # initial accelerations, and the guards on the initial state
+        self._sample()
+
+    # ------------------------------------------------------------------ set-up helpers
+    def _make_params(self, scene: Scene) -> step_kernel.Params:
+        p = scene.particles
+        pc, wc, base = scene.particle_contacts, scene.wall_contacts, scene.base
+        geom = self.geometry
+        skin = SKIN_FRACTION * p.diameter
+        return step_kernel.Params(
+            dt=self.dt, inv_dt=1.0 / self.dt, half_dt2=0.5 * self.dt ** 2,
+            period=geom.period if geom else 0.0, radius=p.radius, diameter=p.diameter,
+            inv_d=1.0 / p.diameter, inv_m=1.0 / p.mass, mass=p.mass,
+            r_over_inertia=p.radius / p.inertia,
+            k_n=pc.k_n if pc else 0.0, gamma_m=pc.gamma_n * p.mass / 2.0 if pc else 0.0,
+            k_w=wc.k_n if wc else 0.0, gamma_mw=wc.gamma_n * p.mass if wc else 0.0,
+            mu_s_mg=base.mu_s * p.mass * base.gravity if base else 0.0,
+            mu_d_mg=base.mu_d * p.mass * base.gravity if base else 0.0,
+            max_overlap=stability.MAX_OVERLAP_FRACTION * p.diameter,
+            vmax_dt2=(stability.runaway_speed(scene) * self.dt) ** 2,
+            cutoff=p.diameter + skin, half_skin2=(0.5 * skin) ** 2,
+            inv_bin=1.0 / geom.walls.bin_size if geom else 0.0)
+
+    # ------------------------------------------------------------------ public state
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return int(self.state.step[0]) * self.dt
+
+    @property
+    def step_count(self) -> int:
+        return int(self.state.step[0])
+
+    @property
+    def positions(self) -> np.ndarray:
+        return self.state.trans[0].copy()
+
+    @property
+    def unwrapped_positions(self) -> np.ndarray:
+        pos = self.state.trans[0].copy()
+        if self.geometry is not None:
+            pos[:, 1] += self.state.image * self.geometry.period
+        return pos
+
+    @property
+    def velocities(self) -> np.ndarray:
+        return self.state.trans[1] / self.dt
+
+    @property
+    def spins(self) -> np.ndarray:
+        return self.state.rot[1] / self.dt
+
+    @property
+    def spin_angles(self) -> np.ndarray:
+        """(n, 2) [rad]: the integrated horizontal spin (rotation vector components)."""
+        return self.state.rot[0].copy()
+
+    @property
+    def drive(self) -> Drive | None:
+        if self.scene.drive is None:
+            return None
+        return Drive(amplitude=float(self._drive[0]),
+                     frequency=float(self._drive[1] / (2 * math.pi)))
+
+    def drive_phase(self, step: int | None = None) -> float:
+        """Drive phase [rad] at ``step`` (default: now); X(t) = -A cos(phase)."""
+        step = self.step_count if step is None else step
+        return float(self._drive[2] + self._drive[1] * self.dt * (step - self._drive[3]))
+
+    def set_drive(self, amplitude: float, frequency: float) -> None:
+        """Change the drive from the next step on, keeping its phase continuous.
+
+        amplitude [m] >= 0, frequency [Hz] >= 0, finite; refused (SceneError, or
+        SimulationUnstable if dt could not resolve the faster impacts) without changing anything.
+        """
+        if self.scene.drive is None:
+            raise SceneError("this scene has no drive block, so its kernel has no drive term; "
+                             "add drive: {amplitude: 0.0, frequency: 0.0} to the scene")
+        for name, value in (("amplitude", amplitude), ("frequency", frequency)):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                    or not math.isfinite(value) or value < 0:
+                raise SceneError(f"drive.{name} = {value!r} is outside the allowed range [0, inf)")
+        stability.check_scene(self.scene.with_changes(
+            drive=Drive(amplitude=float(amplitude), frequency=float(frequency))))
+        phase = math.fmod(self.drive_phase(), 2 * math.pi)
+        self._drive[:] = amplitude, 2 * math.pi * frequency, phase, self.step_count
+
+    # ------------------------------------------------------------------ running
+    def run(self, seconds: float, *, progress: Callable[[int], None] | None = None) -> None:
+        """Advance by round(seconds / dt) steps. ``progress(k)`` is called with the steps done
+        since the last call. Raises SimulationUnstable (state restored to the last sample)."""
+        if not math.isfinite(seconds) or seconds < 0:
+            raise SceneError(f"run: seconds = {seconds!r}; allowed: a finite number >= 0")
+        remaining = round(seconds / self.dt)
+        while remaining > 0:
+            to_sample = self.sample_steps - self.step_count % self.sample_steps
+            chunk = min(remaining, to_sample)
+            self._advance(chunk)
+            remaining -= chunk
+            if self.step_count % self.sample_steps == 0:
+                self._sample()
+            if progress is not None:
+                progress(chunk)
+
+    def _advance(self, nsteps: int) -> None:
+        checkpoint = (self.state.copy(), self.neighbours.copy())
+        done = 0
+        while True:
+            status, steps, particle, value = self._call(nsteps - done)
+            done += steps
+            self.state.step[0] += steps
+            self._drain_events()
+            if status == step_kernel.NEIGHBOURS_FULL:
+                self.neighbours = self.neighbours.grown()
+            elif status in (step_kernel.NOT_FINITE, step_kernel.OVERLAP, step_kernel.RUNAWAY):
+                t = (int(self.state.step[0]) + 1) * self.dt
+                self.state.restore(checkpoint[0])
+                self.neighbours = checkpoint[1]
+                raise SimulationUnstable(self._describe(status, particle, value, t),
+                                         time=t, particle=int(particle))
+            if status == step_kernel.DONE and done >= nsteps:
+                return
+
+    def _describe(self, status: int, particle: int, value: float, t: float) -> str:
+        where = f"at t = {t:.6g} s, particle {particle}"
+        if status == step_kernel.NOT_FINITE:
+            return f"the state became NaN/infinite {where}"
+        if status == step_kernel.OVERLAP:
+            d = self.scene.particles.diameter
+            return (f"overlap of {value:.3g} m = {100 * value / d:.0f} % of the diameter {where} "
+                    f"(allowed: {100 * stability.MAX_OVERLAP_FRACTION:.0f} %); the contacts are "
+                    f"too soft or dt too large (largest dt resolving the contacts: "
+                    f"{stability.max_stable_dt(self.scene):.3g} s)")
+        return (f"runaway energy {where}: speed {value:.3g} m/s exceeds "
+                f"{stability.runaway_speed(self.scene):.3g} m/s")
+
+    def _call(self, nsteps: int):
+        s, nl = self.state, self.neighbours
+        walls = self.geometry.walls.arrays if self.geometry is not None else _NO_WALLS
+        return self._kernel(
+            nsteps, int(s.step[0]), s.trans, s.rot, s.image, s.rolling, s.slip_u,
+            self._scratch, nl.nbr, nl.count, nl.start_step, nl.ref_positions,
+            nl.stale, nl.builds, walls, s.wall_since, self._pair_events, self._n_pair,
+            self._wall_events, self._n_wall, self._params, self._drive)
+
+    def _drain_events(self) -> None:
+        for buf, count, log in ((self._pair_events, self._n_pair, self._pair_log),
+                                (self._wall_events, self._n_wall, self._wall_log)):
+            k = int(count[0])
+            if k:
+                log.append(buf[:k].copy())
+                count[0] = 0
+
+    def _sample(self) -> None:
+        y = self.state.trans[0, :, 1]
+        if self.geometry is not None:
+            y = y + self.state.image * self.geometry.period
+        v = self.velocities
+        ke = 0.5 * self.scene.particles.mass * float(np.sum(v * v))
+        self._samples.append((self.time, float(np.mean(y - self._y0)), ke))
+
+    # ------------------------------------------------------------------ observables
+    @property
+    def samples(self) -> np.ndarray:
+        """(k, 3): time [s], sphere-averaged y displacement [m], translational KE [J]."""
+        return np.array(self._samples)
+
+    def drift_velocity(self, *, since: float = 0.0, blocks: int = 10) -> Estimate:
+        """Mean velocity along y [m/s] (negative: towards -y, the paper's drift) after ``since``."""
+        s = self.samples
+        s = s[s[:, 0] >= since - 0.5 * self.dt]
+        return drift_velocity(s[:, 0], s[:, 1], blocks=blocks)
+
+    @property
+    def wall_events(self) -> np.ndarray:
+        """(k, 5): (particle, first step in contact, first step apart, vx [m/s], vy [m/s]) of
+        each finished side-wall contact, with the velocity as it ended."""
+        return np.concatenate(self._wall_log) if self._wall_log else np.zeros((0, 5))
+
+    @property
+    def pair_events(self) -> np.ndarray:
+        """(k, 4): (i, j, first step in contact, first step apart) of finished contacts."""
+        return np.concatenate(self._pair_log) if self._pair_log else np.zeros((0, 4))
+
+    def post_collision_angles(self, *, since: float = 0.0) -> np.ndarray:
+        """[deg] see :func:`observables.post_collision_angles`."""
+        ev = self.wall_events
+        return post_collision_angles(ev[ev[:, 2] * self.dt >= since])
+
+    def contact_durations(self, *, since: float = 0.0) -> np.ndarray:
+        """[s] durations of sphere-sphere contacts that began after ``since``."""
+        ev = self.pair_events
+        ev = ev[ev[:, 2] * self.dt >= since]
+        return contact_durations(ev[:, 2], ev[:, 3], self.dt)
+
+    def wall_contact_durations(self, *, since: float = 0.0) -> np.ndarray:
+        """[s] durations of side-wall contacts that began after ``since``."""
+        ev = self.wall_events
+        ev = ev[ev[:, 1] * self.dt >= since]
+        return contact_durations(ev[:, 1], ev[:, 2], self.dt)
+
+    def mean_contact_duration(self, *, since: float = 0.0) -> Estimate:
+        return mean_estimate(self.contact_durations(since=since))
+
+    def kinetic_energy(self) -> float:
+        """Translational plus rotational kinetic energy [J]."""
+        p = self.scene.particles
+        v, w = self.velocities, self.spins
+        return 0.5 * p.mass * float(np.sum(v * v)) + 0.5 * p.inertia * float(np.sum(w * w))

@@ -1,0 +1,30 @@
+"""The dynamic state of a simulation: a small dataclass of arrays."""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+
+@dataclass
+class State:
+    """trans: (K, n, 2) [m] scaled derivatives r_k = dt^k/k! d^k x/dt^k of the positions (r_0 is
+    wrapped into [0, period) along y); rot: (K, n, 2) [rad] the same for the integrated spin angle
+    (r_1 / dt is the spin w_x, w_y [rad/s]); image: (n,) int64 periodic images crossed along y;
+    rolling: (n,) bool base contact mode; slip_u: (n, 2) unit slip direction of sliding spheres;
+    wall_since: (n,) int64 step at which the current side-wall contact began (-1: none); step: (1,) int64 steps done."""
+    trans: np.ndarray
+    rot: np.ndarray
+    image: np.ndarray
+    rolling: np.ndarray
+    slip_u: np.ndarray
+    wall_since: np.ndarray
+    step: np.ndarray
+
+    def copy(self) -> "State":
+        return State(**{f.name: getattr(self, f.name).copy() for f in fields(self)})
+
+    def restore(self, other: "State") -> None:
+        """Overwrite these arrays in place with ``other``'s values."""
+        for f in fields(self):
+            getattr(self, f.name)[...] = getattr(other, f.name)

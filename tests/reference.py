@@ -1,0 +1,135 @@
+"""Independent references, written apart from the engine: scipy ODE solutions and closed forms.
+
+Nothing here imports the engine.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+RTOL = 1e-12
+ATOL = 1e-15
+
+
+def hertz_collision(v: float, *, k_n: float, gamma_n: float, m_eff: float, d: float,
+                    clamp: bool = True) -> tuple[float, float]:
+    """Head-on collision at approach speed v [m/s] of the force law
+    F = sqrt(delta/d) (k_n delta + gamma_n m_eff delta'), clamped at 0 when ``clamp``.
+    Integrates m_eff delta'' = -F with DOP853 until the spheres separate.
+    Returns (restitution coefficient, contact duration [s])."""
+
+    def force(delta: float, rate: float) -> float:
+        f = math.sqrt(max(delta, 0.0) / d) * (k_n * delta + gamma_n * m_eff * rate)
+        return max(f, 0.0) if clamp else f
+
+    def rhs(t, y):
+        return [y[1], -force(y[0], y[1]) / m_eff]
+
+    def separated(t, y):
+        return y[0]
+    separated.terminal = True
+    separated.direction = -1
+
+    t_scale = 2.9433 * (5.0 * m_eff * math.sqrt(d) / (4.0 * k_n)) ** 0.4 * v ** -0.2
+    # start a hair inside the contact so that the event at delta = 0 is the end
+    t0 = 1e-9 * t_scale
+    sol = solve_ivp(rhs, (0.0, 20 * t_scale), [v * t0, v], method="DOP853", rtol=RTOL,
+                    atol=ATOL * v, events=separated, dense_output=False)
+    if not sol.t_events[0].size:
+        # with the clamp a strongly damped contact can end with delta > 0 and no force:
+        # it separates when the rate turns negative at zero force
+        raise RuntimeError("no separation found")
+    t_end = sol.t_events[0][0] + t0
+    v_end = sol.y_events[0][0][1]
+    return -v_end / v, t_end
+
+
+def undamped_hertz_duration(v: float, *, k_n: float, m_eff: float, d: float) -> float:
+    """t_c = 2.9433 (5 m_eff / (4 rho))^(2/5) v^(-1/5), rho = k_n / sqrt(d) (Hertz)."""
+    rho = k_n / math.sqrt(d)
+    return 2.9433 * (5.0 * m_eff / (4.0 * rho)) ** 0.4 * v ** -0.2
+
+
+def ramirez_restitution_first_order(v: float, *, k_n: float, gamma_n: float, m_eff: float,
+                                    d: float) -> tuple[float, float]:
+    """First order of Ramirez et al. (PRE 60, 4465, 1999): e = 1 - C1 x, with the x of
+    PHYSICS.md. Returns (e, x)."""
+    x = (gamma_n * m_eff / k_n) * (k_n / (m_eff * math.sqrt(d))) ** 0.4 * v ** 0.2
+    return 1.0 - 1.15344 * x, x
+
+
+def kondic_sphere(t_end: float, *, v0: np.ndarray, w0: np.ndarray, radius: float,
+                  mass: float, mu_s: float, mu_d: float, g: float, amplitude: float,
+                  frequency: float, t_eval: np.ndarray) -> dict[str, np.ndarray]:
+    """One sphere on the plate in the container frame, by event-located piecewise integration
+    (starting at x = 0): rolling segments use the constraint force f = -(2/7) F_o while
+    |f| <= mu_s m g; sliding segments f = -mu_d m g s/|s| until the slip s passes through zero.
+    F_o = (-m A omega^2 cos(omega t), 0). Returns t, x, v, w at t_eval (t_eval > 0 sorted)."""
+    omega = 2 * math.pi * frequency
+    inertia = 0.4 * mass * radius ** 2
+    direction = np.zeros(2)
+
+    def drive(t):
+        return np.array([-mass * amplitude * omega ** 2 * math.cos(omega * t), 0.0])
+
+    def slip(y):
+        return np.array([y[2] - radius * y[5], y[3] + radius * y[4]])
+
+    def rhs(t, y, rolling):
+        fo = drive(t)
+        if rolling:
+            f = -2.0 / 7.0 * fo
+        else:
+            s = slip(y)
+            norm = np.linalg.norm(s)
+            f = -mu_d * mass * g * (s / norm if norm > 1e-14 else direction)
+        a = (fo + f) / mass
+        return [y[2], y[3], a[0], a[1], radius * f[1] / inertia, -radius * f[0] / inertia]
+
+    def roll_fails(t, y, rolling):
+        return mu_s * mass * g - np.linalg.norm(2.0 / 7.0 * drive(t))
+
+    def slip_stops(t, y, rolling):
+        return slip(y) @ direction
+
+    for ev in (roll_fails, slip_stops):
+        ev.terminal = True
+        ev.direction = -1
+
+    y = np.concatenate([np.zeros(2), v0, w0]).astype(float)
+    rolling = bool(np.linalg.norm(slip(y)) < 1e-12)
+    if not rolling:
+        direction = slip(y) / np.linalg.norm(slip(y))
+    t = 0.0
+    ts, ys = [], []
+    while t_eval.size:
+        if rolling and roll_fails(t, y, True) < 0:
+            rolling = False
+            direction = drive(t) / np.linalg.norm(drive(t))
+        sol = solve_ivp(rhs, (t, t_end), y, method="DOP853", rtol=RTOL, atol=1e-14,
+                        events=roll_fails if rolling else slip_stops, args=(rolling,),
+                        dense_output=True)
+        stopped = sol.t_events[0].size > 0
+        t_stop = sol.t_events[0][0] if stopped else t_end
+        sel = t_eval[t_eval <= t_stop]
+        if sel.size:
+            ts.append(sel)
+            ys.append(sol.sol(sel).T)
+        t_eval = t_eval[t_eval > t_stop]
+        y = sol.sol(t_stop)
+        t = t_stop
+        if not stopped:
+            break
+        if rolling:
+            rolling = False
+            direction = drive(t) / np.linalg.norm(drive(t))
+        else:
+            rolling = True
+            s = slip(y)  # ~0 at the event; remove the rest (2/7 translation, 5/7 spin)
+            y[2:4] -= 2.0 / 7.0 * s
+            y[4] -= 5.0 / 7.0 * s[1] / radius
+            y[5] += 5.0 / 7.0 * s[0] / radius
+    Y = np.concatenate(ys)
+    return {"t": np.concatenate(ts), "x": Y[:, :2], "v": Y[:, 2:4], "w": Y[:, 4:6]}

@@ -1,0 +1,104 @@
+"""Single collisions against the scipy reference (tests/reference.py) and closed forms."""
+import math
+
+import numpy as np
+import pytest
+
+from sawtooth_twin import Scene, Simulator
+
+from conftest import MASS, R, TABLE_I, scene_dict
+from reference import hertz_collision, ramirez_restitution_first_order, undamped_hertz_duration
+
+SPEEDS = (0.05, 0.2, 0.5, 1.0)
+D = 2 * R
+
+
+def sphere_sphere(v: float, gamma_n: float, method: str = "gear5", dt: float = 1e-5):
+    """Two spheres meeting head-on at relative speed v; returns (e, contact duration)."""
+    gap = 1e-4
+    scene = Scene.from_dict(scene_dict(
+        particles={"positions": [[-R - gap, 0.0], [R + gap, 0.0]],
+                   "velocities": [[v / 2, 0.0], [-v / 2, 0.0]]},
+        contacts={"particle": {"k_n": TABLE_I["k_n"], "gamma_n": gamma_n}},
+        integrator={"method": method, "dt": dt}))
+    sim = Simulator(scene)
+    sim.run(2 * gap / v + 4 * undamped_hertz_duration(v, k_n=TABLE_I["k_n"], m_eff=MASS / 2, d=D))
+    (duration,) = sim.contact_durations()
+    vel = sim.velocities
+    return (vel[1, 0] - vel[0, 0]) / v, duration
+
+
+def sphere_wall(v: float, gamma_n: float, method: str = "gear5", dt: float = 1e-5):
+    """A sphere hitting the flat right wall of a straight channel head-on."""
+    width, gap = 0.05, 1e-4
+    scene = Scene.from_dict(scene_dict(
+        particles={"positions": [[width / 2 - R - gap, 0.05]], "velocities": [[v, 0.0]]},
+        contacts={"wall": {"k_n": TABLE_I["k_nw"], "gamma_n": gamma_n}},
+        channel={"shape": "straight", "width": width, "length": 0.1},
+        integrator={"method": method, "dt": dt}))
+    sim = Simulator(scene)
+    sim.run(gap / v + 4 * undamped_hertz_duration(v, k_n=TABLE_I["k_nw"], m_eff=MASS, d=D))
+    (duration,) = sim.wall_contact_durations()
+    return -sim.velocities[0, 0] / v, duration
+
+
+@pytest.mark.parametrize("v", SPEEDS)
+@pytest.mark.parametrize("method", ["gear5", "verlet"])
+def test_sphere_sphere_matches_reference(v, method):
+    e_ref, t_ref = hertz_collision(v, k_n=TABLE_I["k_n"], gamma_n=TABLE_I["gamma_n"],
+                                   m_eff=MASS / 2, d=D)
+    e, t_c = sphere_sphere(v, TABLE_I["gamma_n"], method)
+    assert 0.0 < e < 1.0
+    assert e == pytest.approx(e_ref, rel=5e-4)
+    assert abs(t_c - t_ref) <= 2e-5  # the engine counts whole steps
+
+
+@pytest.mark.parametrize("v", SPEEDS)
+@pytest.mark.parametrize("method", ["gear5", "verlet"])
+def test_sphere_wall_matches_reference(v, method):
+    e_ref, t_ref = hertz_collision(v, k_n=TABLE_I["k_nw"], gamma_n=TABLE_I["gamma_nw"],
+                                   m_eff=MASS, d=D)
+    e, t_c = sphere_wall(v, TABLE_I["gamma_nw"], method)
+    assert 0.0 < e < 1.0
+    assert e == pytest.approx(e_ref, rel=5e-4)
+    assert abs(t_c - t_ref) <= 2e-5
+
+
+@pytest.mark.parametrize("v", SPEEDS)
+def test_undamped_collision_is_elastic_with_hertz_duration(v):
+    e, t_c = sphere_sphere(v, 0.0)
+    assert e == pytest.approx(1.0, abs=1e-6)
+    t_hertz = undamped_hertz_duration(v, k_n=TABLE_I["k_n"], m_eff=MASS / 2, d=D)
+    assert abs(t_c - t_hertz) <= 2e-5
+
+
+def test_weak_damping_follows_ramirez_series():
+    # x ~ 0.01: the series' second-order term is ~1e-4
+    v = 0.3
+    gamma = 40.0
+    e_series, x = ramirez_restitution_first_order(v, k_n=TABLE_I["k_n"], gamma_n=gamma,
+                                                  m_eff=MASS / 2, d=D)
+    assert x < 0.02
+    e, _ = sphere_sphere(v, gamma)
+    # residual = C2 x^2 with C2 ~ 0.8 (Ramirez et al. give 0.798); a sign error in the damping
+    # term would miss by 2 C1 x
+    assert abs(e - e_series) < 2 * x * x
+
+
+def test_restitution_error_shrinks_with_dt():
+    """The engine converges to the reference: a 4x smaller step gives a smaller error."""
+    v = 0.5
+    e_ref, _ = hertz_collision(v, k_n=TABLE_I["k_n"], gamma_n=TABLE_I["gamma_n"],
+                               m_eff=MASS / 2, d=D)
+    for method in ("gear5", "verlet"):
+        coarse = abs(sphere_sphere(v, TABLE_I["gamma_n"], method, dt=2e-5)[0] - e_ref)
+        fine = abs(sphere_sphere(v, TABLE_I["gamma_n"], method, dt=5e-6)[0] - e_ref)
+        assert fine < coarse, method
+
+
+def test_restitution_falls_with_speed_like_viscoelastic_spheres():
+    """Viscoelastic spheres: e decreases with impact speed (Ramirez et al.)."""
+    es = [sphere_sphere(v, TABLE_I["gamma_n"])[0] for v in SPEEDS]
+    assert all(a > b for a, b in zip(es, es[1:]))
+    assert not math.isnan(sum(es))
+    assert np.all(np.diff(es) < 0)

@@ -1,0 +1,38 @@
+"""Observables on synthetic data with known answers."""
+import math
+
+import numpy as np
+import pytest
+
+from sawtooth_twin.observables import (contact_durations, drift_velocity, mean_estimate,
+                                       post_collision_angles)
+
+
+def test_drift_velocity_recovers_slope_and_honest_error(rng):
+    t = np.linspace(0, 100, 10001)
+    slopes, errors = [], []
+    for _ in range(200):
+        y = -0.01 * t + np.cumsum(rng.normal(0, 1e-3, t.size))  # drift plus a random walk
+        est = drift_velocity(t, y, blocks=10)
+        slopes.append(est.mean)
+        errors.append(est.stderr)
+    slopes = np.array(slopes)
+    assert np.mean(slopes) == pytest.approx(-0.01, abs=3 * np.std(slopes) / math.sqrt(200))
+    # the block error estimates the real scatter of the estimate within ~30 %
+    assert np.median(errors) == pytest.approx(np.std(slopes), rel=0.3)
+
+
+def test_post_collision_angle_convention():
+    ev = np.array([[0, 0, 0, 0.0, 1.0],    # along +y, against the drift: 0 deg
+                   [1, 0, 0, 1.0, 0.0],    # across: 90 deg
+                   [2, 0, 0, -1.0, -1.0],  # with the drift: 135 deg
+                   [3, 0, 0, 0.0, -1.0]])  # straight with the drift: 180 deg
+    assert post_collision_angles(ev) == pytest.approx([0.0, 90.0, 135.0, 180.0])
+
+
+def test_contact_durations_and_mean():
+    assert contact_durations(np.array([10, 20]), np.array([15, 40]), 1e-5) == \
+        pytest.approx([5e-5, 2e-4])
+    est = mean_estimate(np.array([1.0, 2.0, 3.0]))
+    assert est.mean == 2.0 and est.stderr == pytest.approx(1 / math.sqrt(3))
+    assert math.isnan(mean_estimate(np.array([])).mean)

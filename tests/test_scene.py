@@ -1,0 +1,103 @@
+"""Scene files: YAML number traps, defaults, and a clear SceneError for every bad input."""
+import math
+
+import numpy as np
+import pytest
+
+from sawtooth_twin import Scene, SceneError
+
+from conftest import ROOT, R, scene_dict
+
+CONTACTS = {"particle": {"k_n": 1e4, "gamma_n": 5e3}, "wall": {"k_n": 1e4, "gamma_n": 1.3e4}}
+CHANNEL = {"shape": "sawtooth", "cells": 2, "passage_width": 0.016, "depth": 0.0254}
+
+
+def test_yaml_1_1_exponents_load_as_numbers(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text("""
+particles: {radius: 6.0e-3, density: 7.87e+3, positions: [[0, 0], [0.1, 0]]}
+contacts:
+  particle: {k_n: 1e+4, gamma_n: 5E3}
+integrator: {method: verlet, dt: 1.0e-5}
+""")
+    scene = Scene.from_yaml(path)
+    assert scene.particle_contacts.k_n == 1e4 and scene.particle_contacts.gamma_n == 5e3
+    assert scene.particles.radius == 6e-3 and scene.particles.density == 7870.0
+    assert scene.integrator.dt == 1e-5
+
+
+def test_standard_scene_is_the_papers():
+    scene = Scene.from_yaml(ROOT / "config/scenes/standard.yaml")
+    p = scene.particles
+    assert p.mass == pytest.approx(7.12e-3, rel=2e-3)
+    assert scene.particle_contacts.k_n == 1e4 and scene.wall_contacts.gamma_n == 1.3e4
+    assert scene.drive.amplitude == 0.0075 and scene.drive.frequency == 5.0
+    assert scene.channel.beta == pytest.approx(math.radians(72))
+    assert scene.integrator.method == "gear5" and scene.integrator.dt == 1e-5
+    assert p.count == round(0.6 * 21 * 10)
+
+
+def test_absent_blocks_are_none():
+    scene = Scene.from_dict(scene_dict(particles={"positions": [[0, 0]]}))
+    assert scene.base is None and scene.drive is None and scene.channel is None
+    assert scene.particle_contacts is None and scene.wall_contacts is None
+
+
+@pytest.mark.parametrize("blocks,words", [
+    ({"colour": "red"}, ["colour", "allowed keys"]),
+    ({"particles": {"radius": -0.006, "fill": 0.5}, "contacts": CONTACTS, "channel": CHANNEL},
+     ["particles.radius", "(0.0, inf]"]),
+    ({"particles": {"fill": 1.2}, "contacts": CONTACTS, "channel": CHANNEL},
+     ["particles.fill", "(0.0, 1.0]"]),
+    ({"particles": {"count": 10 ** 6}, "contacts": CONTACTS, "channel": CHANNEL},
+     ["particles.count", "capacity"]),
+    ({"particles": {"positions": [[0, 0], [0.005, 0]]}}, ["overlap", "0 and 1"]),
+    ({"particles": {"fill": 0.5}, "contacts": CONTACTS,
+      "channel": {**CHANNEL, "passage_width": 0.011}}, ["passage_width", "too narrow"]),
+    ({"particles": {"fill": 0.5}, "contacts": CONTACTS,
+      "channel": {"shape": "straight", "width": 0.01, "length": 0.1}}, ["width", "too narrow"]),
+    ({"particles": {"fill": 0.5}, "contacts": CONTACTS, "channel": {**CHANNEL, "shape": "round"}},
+     ["channel.shape", "sawtooth"]),
+    ({"particles": {"positions": [[0, 0]]}, "integrator": {"method": "rk4"}},
+     ["integrator.method", "gear5"]),
+    ({"particles": {"positions": [[0, 0]]}, "integrator": {"dt": 0.0}}, ["integrator.dt"]),
+    ({"particles": {"positions": [[0, 0]]}, "base": {"mu_s": 0.3, "mu_d": 0.5}}, ["mu_d"]),
+    ({"particles": {"positions": [[0, 0]]}, "drive": {"amplitude": "big", "frequency": 5}},
+     ["drive.amplitude"]),
+    ({"particles": {"positions": [[0, 0]]}, "drive": {"amplitude": float("nan"),
+                                                      "frequency": 5}}, ["drive.amplitude"]),
+    ({"particles": {"fill": 0.5}}, ["fill", "channel"]),
+    ({"particles": {"fill": 0.5}, "channel": CHANNEL}, ["contacts.wall"]),
+    ({"particles": {"fill": 0.5, "count": 4}, "contacts": CONTACTS, "channel": CHANNEL},
+     ["exactly one"]),
+    ({"particles": {"positions": [[0.009, 0.0]]}, "contacts": CONTACTS, "channel": CHANNEL},
+     ["positions[0]", "wall"]),
+    ({"particles": {"positions": [[0, 0]], "velocities": [[0, 0], [1, 1]]}},
+     ["velocities", "2 rows"]),
+    ({"particles": {"positions": [[0, 0]]}, "channel": {**CHANNEL, "alpha_deg": 80.0}},
+     ["alpha_deg"]),
+])
+def test_bad_input_names_key_and_range(blocks, words):
+    with pytest.raises(SceneError) as err:
+        Scene.from_dict(scene_dict(**blocks))
+    for word in words:
+        assert word in str(err.value)
+
+
+def test_fill_places_up_to_full_packing():
+    scene = Scene.from_dict(scene_dict(particles={"fill": 1.0}, contacts=CONTACTS,
+                                       channel=CHANNEL))
+    from sawtooth_twin import Simulator
+    sim = Simulator(scene)
+    assert scene.particles.count == sim.geometry.capacity
+    pos = sim.positions
+    d = pos[:, None] - pos[None]
+    d[..., 1] -= sim.geometry.period * np.round(d[..., 1] / sim.geometry.period)
+    r = np.sqrt((d ** 2).sum(-1)) + np.eye(len(pos))
+    assert r.min() >= 2 * R * (1 - 1e-9)
+    assert sim.geometry.clearance(pos).min() >= R * (1 - 1e-9)
+
+
+def test_missing_file_is_a_scene_error(tmp_path):
+    with pytest.raises(SceneError, match="cannot read"):
+        Scene.from_yaml(tmp_path / "nope.yaml")
