@@ -20,6 +20,7 @@ import numpy as np
 
 from .errors import SceneError
 from .kernels.walls import WallArrays
+from .neighbours import SKIN_FRACTION
 from .scene import Channel
 
 _EPS = 1e-12
@@ -162,8 +163,10 @@ def _build_walls(ch: Channel, radius: float) -> Walls:
 
     nbins = max(1, int(period / radius))
     bin_size = period / nbins
-    # A contact needs distance < R, so a slot lists what comes within R of its y range.
-    reach = radius * (1.0 + 1e-6)
+    # A slot lists what comes within R + skin of its y range: the per-sphere wall lists built
+    # from it (kernels.walls.build_wall_lists) must hold every wall point a sphere can touch
+    # before the next rebuild.
+    reach = wall_list_reach(radius) * (1.0 + 1e-6)
     seg_lo = np.minimum(seg_a[:, 1], seg_b[:, 1]) - reach
     seg_hi = np.maximum(seg_a[:, 1], seg_b[:, 1]) + reach
     seg_side = np.where(seg_a[:, 0] + seg_b[:, 0] >= 0.0, 0, 1)
@@ -189,6 +192,11 @@ def _build_walls(ch: Channel, radius: float) -> Walls:
         x_near=np.array(x_near))
     x_clear = float(np.min(np.abs(np.concatenate(lines)[:, 0])))
     return Walls(arrays=arrays, bin_size=bin_size, x_clear=x_clear)
+
+
+def wall_list_reach(radius: float) -> float:
+    """Distance [m] within which a wall item enters a sphere's wall list: R + the skin."""
+    return radius + SKIN_FRACTION * 2.0 * radius
 
 
 def _min_abs_x(a: np.ndarray, b: np.ndarray, y0: float, y1: float) -> float:
@@ -226,7 +234,6 @@ def _check_channel(ch: Channel, radius: float) -> None:
                          f"sphere of diameter {d:g} m to pass; allowed: passage_width > {d:g}")
     # The pair kernel uses the minimum image along y: the corridor must be longer than two
     # interaction ranges (diameter plus the neighbour-list skin).
-    from .neighbours import SKIN_FRACTION
     if ch.period <= 2.0 * d * (1.0 + SKIN_FRACTION):
         raise SceneError(f"channel period {ch.period:g} m is too short for spheres of diameter "
                          f"{d:g} m; allowed: more than {2 * d * (1 + SKIN_FRACTION):g} m "

@@ -5,7 +5,8 @@ numba keys a cached kernel on its own source file only, not on the kernels it in
 lives in a folder named after a hash of every kernel source: editing any kernel starts a fresh
 cache. The folder is ``$NUMBA_CACHE_DIR`` if set, else ``~/.cache/sawtooth_twin/numba-<hash>``.
 ``error_model="numpy"`` drops the division checks of the Python error model (zero distances are
-guarded explicitly). No ``fastmath``: results must be bit-identical run to run.
+guarded explicitly). Of ``fastmath`` only ``contract`` (fused multiply-add): nothing is
+reassociated, so a run is bit-identical to a rerun on the same machine.
 """
 from __future__ import annotations
 
@@ -22,6 +23,8 @@ JIT_OPTIONS: dict = {
     "error_model": "numpy",
     "nogil": True,
     "boundscheck": False,
+    # fused multiply-add only: no reassociation, so results stay bit-identical run to run
+    "fastmath": {"contract"},
 }
 
 

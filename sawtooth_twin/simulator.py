@@ -8,7 +8,7 @@ import numpy as np
 
 from . import stability
 from .errors import SceneError, SimulationUnstable
-from .geometry import ChannelGeometry, channel_geometry
+from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
 from .kernels import step as step_kernel
 from .kernels.integrators import STACK_DEPTH
 from .kernels.walls import WallArrays
@@ -76,16 +76,20 @@ class Simulator:
         trans[1] = vel * dt
         rot[1] = spin * dt
         slip = vel + p.radius * np.stack([-spin[:, 1], spin[:, 0]], axis=1)
-        self.state = State(trans=trans, rot=rot, image=np.zeros(n, np.int64),
+        self.state = State(trans=trans, rot=rot, anchor=np.zeros((n, 2)),
+                           image=np.zeros(n, np.int64),
                            rolling=np.hypot(slip[:, 0], slip[:, 1]) < 1e-9,
                            slip_u=np.zeros((n, 2)), wall_since=np.full(n, -1, np.int64),
                            step=np.zeros(1, np.int64))
         if self.geometry is not None:
             self.state.image[:] = np.floor_divide(pos[:, 1], self.geometry.period).astype(np.int64)
             trans[0, :, 1] -= self.state.image * self.geometry.period
+        # rolling spheres: spin angle = anchor + (-y / R, x / R), starting from angle 0
+        self.state.anchor[:, 0] = pos[:, 1] / p.radius
+        self.state.anchor[:, 1] = -pos[:, 0] / p.radius
         self._y0 = pos[:, 1].copy()
         self.neighbours = NeighbourList.empty(n)
-        self._scratch = np.zeros((6, n, 2))  # kernel work arrays
+        self._scratch = np.zeros((5, n, 2))  # kernel work arrays
         cap = max(1 << 16, 4 * n * self.neighbours.nbr.shape[1])
         self._pair_events = np.zeros((cap, 4))
         self._wall_events = np.zeros((max(1 << 14, 4 * n), 5))
@@ -121,7 +125,8 @@ class Simulator:
             max_overlap=stability.MAX_OVERLAP_FRACTION * p.diameter,
             vmax_dt2=(stability.runaway_speed(scene) * self.dt) ** 2,
             cutoff=p.diameter + skin, half_skin2=(0.5 * skin) ** 2,
-            inv_bin=1.0 / geom.walls.bin_size if geom else 0.0)
+            inv_bin=1.0 / geom.walls.bin_size if geom else 0.0,
+            wall_reach=wall_list_reach(p.radius))
 
     # ------------------------------------------------------------------ public state
     @property
@@ -148,14 +153,30 @@ class Simulator:
     def velocities(self) -> np.ndarray:
         return self.state.trans[1] / self.dt
 
+    def _spin_level(self, k: int) -> np.ndarray:
+        """Level k of the spin stack, with rolling spheres' slaved to their translation."""
+        s = self.state
+        out = s.rot[k].copy()
+        if self.scene.base is not None:
+            r = self.scene.particles.radius
+            roll = s.rolling
+            if k == 0:
+                y = self.unwrapped_positions[:, 1]
+                out[roll, 0] = s.anchor[roll, 0] - y[roll] / r
+                out[roll, 1] = s.anchor[roll, 1] + s.trans[0, roll, 0] / r
+            else:
+                out[roll, 0] = -s.trans[k, roll, 1] / r
+                out[roll, 1] = s.trans[k, roll, 0] / r
+        return out
+
     @property
     def spins(self) -> np.ndarray:
-        return self.state.rot[1] / self.dt
+        return self._spin_level(1) / self.dt
 
     @property
     def spin_angles(self) -> np.ndarray:
         """(n, 2) [rad]: the integrated horizontal spin (rotation vector components)."""
-        return self.state.rot[0].copy()
+        return self._spin_level(0)
 
     @property
     def drive(self) -> Drive | None:
@@ -240,8 +261,9 @@ class Simulator:
         s, nl = self.state, self.neighbours
         walls = self.geometry.walls.arrays if self.geometry is not None else _NO_WALLS
         return self._kernel(
-            nsteps, int(s.step[0]), s.trans, s.rot, s.image, s.rolling, s.slip_u,
-            self._scratch, nl.nbr, nl.count, nl.start_step, nl.ref_positions,
+            nsteps, int(s.step[0]), s.trans, s.rot, s.anchor, s.image, s.rolling, s.slip_u,
+            self._scratch, nl.nbr, nl.count, nl.start_step, nl.wall_items, nl.wall_count,
+            nl.ref_positions,
             nl.stale, nl.builds, walls, s.wall_since, self._pair_events, self._n_pair,
             self._wall_events, self._n_wall, self._params, self._drive)
 

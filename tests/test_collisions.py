@@ -49,7 +49,7 @@ def test_sphere_sphere_matches_reference(v, method):
                                    m_eff=MASS / 2, d=D)
     e, t_c = sphere_sphere(v, TABLE_I["gamma_n"], method)
     assert 0.0 < e < 1.0
-    assert e == pytest.approx(e_ref, rel=5e-4)
+    assert abs(e - e_ref) < 1e-4  # of the approach speed
     assert abs(t_c - t_ref) <= 2e-5  # the engine counts whole steps
 
 
@@ -60,7 +60,7 @@ def test_sphere_wall_matches_reference(v, method):
                                    m_eff=MASS, d=D)
     e, t_c = sphere_wall(v, TABLE_I["gamma_nw"], method)
     assert 0.0 < e < 1.0
-    assert e == pytest.approx(e_ref, rel=5e-4)
+    assert abs(e - e_ref) < 1e-4  # of the approach speed
     assert abs(t_c - t_ref) <= 2e-5
 
 

@@ -5,13 +5,14 @@ import numba
 import numpy as np
 import pytest
 
-from sawtooth_twin.geometry import channel_geometry
-from sawtooth_twin.kernels.walls import wall_forces
+from sawtooth_twin.geometry import channel_geometry, wall_list_reach
+from sawtooth_twin.kernels.walls import build_wall_lists, wall_forces
 from sawtooth_twin.scene import Channel
 
 from conftest import R
 
 K, GM, INV_D = 1e4, 0.0, 1 / (2 * R)
+REACH = wall_list_reach(R)
 
 
 def sawtooth(**kw):
@@ -70,13 +71,17 @@ def brute_wall_forces(pos, walls):
 
 @numba.njit
 def _call(pos, vel, force, walls, inv_bin, since, events, n_events):
-    return wall_forces(pos, vel, force, walls, inv_bin, R, K, GM, INV_D, True, since, 0,
-                       events, n_events)
+    items = np.zeros((len(pos), 8), np.int64)
+    count = np.zeros(len(pos), np.int64)
+    ok = build_wall_lists(pos, walls, inv_bin, REACH, items, count)
+    wall_forces(pos, vel, force, walls, items, count, R, K, GM, INV_D, True, since, 0, events,
+                n_events)
+    return ok
 
 
 @pytest.mark.parametrize("ch", [sawtooth(), sawtooth(alpha=math.radians(40), shift=0.3),
                                 Channel(shape="straight", width=0.03, length=0.2)])
-def test_binned_wall_forces_equal_brute_force(rng, ch):
+def test_listed_wall_forces_equal_brute_force(rng, ch):
     geom = channel_geometry(ch, R)
     y = rng.uniform(0, geom.period, 4000)
     x = rng.uniform(-1, 1, 4000) * (geom.right_profile(y) + 0.002)
@@ -84,8 +89,8 @@ def test_binned_wall_forces_equal_brute_force(rng, ch):
     keep = (geom.clearance(pos) > 0.3 * R)  # inside, overlaps up to 0.7 R
     pos = pos[keep][:1500]
     force = np.zeros_like(pos)
-    _call(pos, np.zeros_like(pos), force, geom.walls.arrays, 1 / geom.walls.bin_size,
-          np.full(len(pos), -1, np.int64), np.zeros((10, 5)), np.zeros(1, np.int64))
+    assert _call(pos, np.zeros_like(pos), force, geom.walls.arrays, 1 / geom.walls.bin_size,
+                 np.full(len(pos), -1, np.int64), np.zeros((10, 5)), np.zeros(1, np.int64))
     expected = brute_wall_forces(pos, geom.walls)
     assert np.count_nonzero(np.abs(expected).sum(1)) > 100
     assert np.allclose(force, expected, rtol=1e-9, atol=1e-9)

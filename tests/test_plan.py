@@ -1,5 +1,6 @@
 """A scene leaves out what it does not need: the compiled kernel has no code for it."""
 import dataclasses
+import functools
 
 import numba
 import pytest
@@ -26,6 +27,7 @@ def test_plan_follows_the_blocks():
     assert bare == Plan("verlet", False, False, False, False, False, True)
 
 
+@functools.lru_cache(maxsize=None)
 def machine_code_size(plan: Plan) -> int:
     """Lines of assembly of the step kernel compiled afresh for ``plan`` (a kernel loaded from
     numba's disk cache keeps no assembly)."""

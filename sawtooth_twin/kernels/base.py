@@ -1,38 +1,37 @@
-"""Base-plate friction by Kondic's rolling/sliding method (one sphere at a time)."""
+"""Base-plate friction by Kondic's rolling/sliding method (one sphere at a time).
+
+A rolling sphere's spin is slaved to its translation (no slip at any derivative level), so the
+step kernel integrates the spin stack of sliding spheres only and writes a rolling sphere's
+stack from its translation when it starts to slide.
+"""
 import math
 
 from ..jit import inline_kernel
 
-# Below this slip speed [m/s] a sphere that starts to slide takes its direction from the force.
-SLIP_EPS = 1e-9
-
-
 @inline_kernel
-def kondic_friction(fox, foy, vx, vy, wx, wy, rolling, ux, uy, radius, mu_s_mg, mu_d_mg):
+def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg):
     """Friction force of the plate on one sphere.
 
-    fox, foy: every other horizontal force [N]; v [m/s] and w [rad/s] the sphere's velocity and
-    horizontal spin; rolling: its current mode; (ux, uy) the slip direction used last.
-    Contact-point slip v_w = (vx - R wy, vy + R wx). Rolling keeps v_w = 0 with f = -(2/7) F_o
-    while |f| <= mu_s m g; otherwise the sphere slides with f = -mu_d m g v_w/|v_w|.
-    Returns (fx, fy, rolling, ux, uy).
+    fox, foy: every other horizontal force [N]; (sx, sy): the contact-point slip
+    v_w = (vx - R wy, vy + R wx) (any positive scale: only its direction is used; zero for a
+    rolling sphere); rolling: the sphere's current mode; (ux, uy) the slip direction used last.
+    Rolling keeps v_w = 0 with f = -(2/7) F_o while |f| <= mu_s m g; otherwise the sphere slides
+    with f = -mu_d m g v_w/|v_w|. Returns (fx, fy, rolling, ux, uy).
     """
     if rolling:
         fx = -2.0 / 7.0 * fox
         fy = -2.0 / 7.0 * foy
         if fx * fx + fy * fy <= mu_s_mg * mu_s_mg:
             return fx, fy, True, ux, uy
-    sx = vx - radius * wy
-    sy = vy + radius * wx
-    s = math.sqrt(sx * sx + sy * sy)
-    if s > SLIP_EPS:
-        ux = sx / s
-        uy = sy / s
-    elif rolling:
         # Static friction just failed: the slip grows along the net force.
         fo = math.sqrt(fox * fox + foy * foy)
         ux = fox / fo
         uy = foy / fo
+    else:
+        s = math.sqrt(sx * sx + sy * sy)
+        if s > 0.0:
+            ux = sx / s
+            uy = sy / s
     return -mu_d_mg * ux, -mu_d_mg * uy, False, ux, uy
 
 
@@ -55,3 +54,22 @@ def snap_to_rolling(tr, rot, i, radius):
         tr[k, i, 1] -= 2.0 / 7.0 * sy
         rot[k, i, 0] -= 5.0 / 7.0 * sy / radius
         rot[k, i, 1] += 5.0 / 7.0 * sx / radius
+
+
+@inline_kernel
+def slave_spin(tr, rot, anchor, i, y_unwrapped, radius):
+    """Write the spin stack of a rolling sphere i from its translation: rolling means
+    w = (-v_y / R, v_x / R) at every derivative level, and a spin angle that differs from
+    (-y / R, x / R) by the constant ``anchor[i]`` [rad] (y unwrapped, [m])."""
+    rot[0, i, 0] = anchor[i, 0] - y_unwrapped / radius
+    rot[0, i, 1] = anchor[i, 1] + tr[0, i, 0] / radius
+    for k in range(1, tr.shape[0]):
+        rot[k, i, 0] = -tr[k, i, 1] / radius
+        rot[k, i, 1] = tr[k, i, 0] / radius
+
+
+@inline_kernel
+def anchor_spin(tr, rot, anchor, i, y_unwrapped, radius):
+    """Store the constant that :func:`slave_spin` adds to a rolling sphere's spin angle."""
+    anchor[i, 0] = rot[0, i, 0] + y_unwrapped / radius
+    anchor[i, 1] = rot[0, i, 1] - tr[0, i, 0] / radius

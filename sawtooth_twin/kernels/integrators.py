@@ -68,3 +68,54 @@ def verlet_correct(r, acc, half_dt2):
         a = half_dt2 * acc[j]
         r[1, j] += a
         r[2, j] = a
+
+
+@inline_kernel
+def gear_predict_one(r, i, c):
+    """:func:`gear_predict` for the single column r[:, i, c]; returns (x, dt v) predicted."""
+    r0 = r[0, i, c]
+    r1 = r[1, i, c]
+    r2 = r[2, i, c]
+    r3 = r[3, i, c]
+    r4 = r[4, i, c]
+    r5 = r[5, i, c]
+    x = r0 + r1 + r2 + r3 + r4 + r5
+    v = r1 + 2.0 * r2 + 3.0 * r3 + 4.0 * r4 + 5.0 * r5
+    r[0, i, c] = x
+    r[1, i, c] = v
+    r[2, i, c] = r2 + 3.0 * r3 + 6.0 * r4 + 10.0 * r5
+    r[3, i, c] = r3 + 4.0 * r4 + 10.0 * r5
+    r[4, i, c] = r4 + 5.0 * r5
+    return x, v
+
+
+@inline_kernel
+def gear_correct_one(r, i, c, acc, half_dt2):
+    """:func:`gear_correct` for the single column r[:, i, c] with acceleration acc."""
+    a = half_dt2 * acc
+    delta = a - r[2, i, c]
+    r[0, i, c] += GEAR_ALPHA[0] * delta
+    r[1, i, c] += GEAR_ALPHA[1] * delta
+    r[2, i, c] = a
+    r[3, i, c] += GEAR_ALPHA[3] * delta
+    r[4, i, c] += GEAR_ALPHA[4] * delta
+    r[5, i, c] += GEAR_ALPHA[5] * delta
+
+
+@inline_kernel
+def verlet_predict_one(r, i, c):
+    """:func:`verlet_predict` for the single column r[:, i, c]; returns (x, dt v)."""
+    r1 = r[1, i, c]
+    r2 = r[2, i, c]
+    x = r[0, i, c] + r1 + r2
+    r[0, i, c] = x
+    r[1, i, c] = r1 + r2
+    return x, r1 + 2.0 * r2
+
+
+@inline_kernel
+def verlet_correct_one(r, i, c, acc, half_dt2):
+    """:func:`verlet_correct` for the single column r[:, i, c] with acceleration acc."""
+    a = half_dt2 * acc
+    r[1, i, c] += a
+    r[2, i, c] = a

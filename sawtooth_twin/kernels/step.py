@@ -8,31 +8,41 @@ import math
 from collections import namedtuple
 
 from ..jit import inline_kernel, kernel
-from .base import kondic_friction, slip_reversed, snap_to_rolling
+from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
 from .cell_list import build_neighbours
-from .integrators import gear_correct, gear_predict, verlet_correct, verlet_predict
+from .integrators import (gear_correct, gear_correct_one, gear_predict, gear_predict_one,
+                          verlet_correct, verlet_correct_one, verlet_predict,
+                          verlet_predict_one)
 from .pairs import pair_forces
-from .walls import wall_forces
+from .walls import build_wall_lists, wall_forces
 
 DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
 
 Params = namedtuple("Params", [
     "dt", "inv_dt", "half_dt2", "period", "radius", "diameter", "inv_d", "inv_m", "mass",
     "r_over_inertia", "k_n", "gamma_m", "k_w", "gamma_mw", "mu_s_mg", "mu_d_mg",
-    "max_overlap", "vmax_dt2", "cutoff", "half_skin2", "inv_bin",
+    "max_overlap", "vmax_dt2", "cutoff", "half_skin2", "inv_bin", "wall_reach",
 ])
 Params.__doc__ = """Scalars of a scene for the kernel, SI units; gamma_m = gamma_n m_eff [kg/s],
 r_over_inertia = R / I [1/(kg m)], mu_*_mg = mu m g [N], vmax_dt2 = (v_max dt)^2 [m^2],
-half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m]."""
+half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m], wall_reach = R + skin [m]."""
 
 
 @inline_kernel
-def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, x_ev, v_ev, w_ev, force, alpha,
-             rolling, slip_u, nbr, nbr_count, nbr_start, walls, wall_since, pair_events,
-             n_pair_events, wall_events, n_wall_events, prm, drive):
+def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratch, lists, walls,
+             events, prm, drive):
     """Accelerations at the evaluation point (x_ev, v_ev, w_ev): force (n, 2) becomes the
-    translational acceleration [m/s^2], alpha (n, 2) the angular one [rad/s^2]. The flags are
-    the caller's compile-time constants. Returns (largest overlap [m], its particle)."""
+    translational acceleration [m/s^2], alpha (n, 2) the angular one [rad/s^2]. w_ev is read
+    for sliding spheres only; a sphere that starts to slide gets its spin stack written from
+    its (predicted) translation. The flags are the caller's compile-time constants.
+    spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since) state arrays; scratch =
+    (x_ev, v_ev, w_ev, force, alpha); lists = (nbr, nbr_count, nbr_start, wall_items,
+    wall_count); events = (pair_events, n_pair_events, wall_events, n_wall_events).
+    Returns (largest overlap [m], its particle)."""
+    tr, rot, anchor, image, rolling, slip_u, wall_since = spheres
+    x_ev, v_ev, w_ev, force, alpha = scratch
+    nbr, nbr_count, nbr_start, wall_items, wall_count = lists
+    pair_events, n_pair_events, wall_events, n_wall_events = events
     n = x_ev.shape[0]
     period = prm.period if PERIODIC else 0.0
     for i in range(n):
@@ -47,7 +57,7 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, x_ev, v_ev, w_e
             pair_events, n_pair_events)
     if WALLS:
         o, oi = wall_forces(
-            x_ev, v_ev, force, walls, prm.inv_bin, prm.radius, prm.k_w, prm.gamma_mw,
+            x_ev, v_ev, force, walls, wall_items, wall_count, prm.radius, prm.k_w, prm.gamma_mw,
             prm.inv_d, OBSERVE, wall_since, step, wall_events, n_wall_events)
         if o > worst:
             worst = o
@@ -64,12 +74,20 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, x_ev, v_ev, w_e
         fox = force[i, 0] + drive_fx
         foy = force[i, 1]
         if BASE:
+            was_rolling = rolling[i]
+            sx = 0.0
+            sy = 0.0
+            if not was_rolling:
+                sx = v_ev[i, 0] - prm.radius * w_ev[i, 1]
+                sy = v_ev[i, 1] + prm.radius * w_ev[i, 0]
             fx, fy, roll, ux, uy = kondic_friction(
-                fox, foy, v_ev[i, 0], v_ev[i, 1], w_ev[i, 0], w_ev[i, 1], rolling[i],
-                slip_u[i, 0], slip_u[i, 1], prm.radius, prm.mu_s_mg, prm.mu_d_mg)
+                fox, foy, sx, sy, was_rolling, slip_u[i, 0], slip_u[i, 1], prm.mu_s_mg,
+                prm.mu_d_mg)
             rolling[i] = roll
             slip_u[i, 0] = ux
             slip_u[i, 1] = uy
+            if was_rolling and not roll:
+                slave_spin(tr, rot, anchor, i, tr[0, i, 1] + image[i] * period, prm.radius)
             fox += fx
             foy += fy
             # I dw/dt = (-R z) x f: dw_x/dt = R f_y / I, dw_y/dt = -R f_x / I
@@ -81,11 +99,21 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, x_ev, v_ev, w_e
 
 
 @inline_kernel
-def rebuilt(tr, image, ref_pos, period):
-    """Remember the unwrapped positions [m] at a neighbour-list build (for its rebuild rule)."""
+def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, nbr, nbr_count, nbr_start,
+                  walls, wall_items, wall_count, ref_pos):
+    """Rebuild the pair and wall lists from the current positions and remember the unwrapped
+    positions [m] for the rebuild rule. Returns False if a list overflowed."""
+    if PAIRS:
+        if not build_neighbours(tr[0], prm.cutoff, period, nbr, nbr_count, OBSERVE, nbr_start):
+            return False
+    if WALLS:
+        if not build_wall_lists(tr[0], walls, prm.inv_bin, prm.wall_reach, wall_items,
+                                wall_count):
+            return False
     for i in range(tr.shape[1]):
         ref_pos[i, 0] = tr[0, i, 0]
         ref_pos[i, 1] = tr[0, i, 1] + image[i] * period
+    return True
 
 
 def make_step_kernel(plan):
@@ -97,18 +125,19 @@ def make_step_kernel(plan):
     DRIVE = plan.drive
     PERIODIC = plan.periodic
     OBSERVE = plan.observe
+    LISTS = PAIRS or WALLS  # neighbour structures with the skin rebuild rule
 
     @kernel
-    def run_steps(nsteps, step0, tr, rot, image, rolling, slip_u, scratch,
-                  nbr, nbr_count, nbr_start, ref_pos, stale, builds,
+    def run_steps(nsteps, step0, tr, rot, anchor, image, rolling, slip_u, scratch,
+                  nbr, nbr_count, nbr_start, wall_items, wall_count, ref_pos, stale, builds,
                   walls, wall_since, pair_events, n_pair_events, wall_events, n_wall_events,
                   prm, drive):
         """Advance from step ``step0``. Returns (status, steps done, particle, value).
         ``nsteps = 0`` only sets the accelerations r_2 from the forces of the current state,
         as an integrator needs before its first step.
 
-        scratch: (6, n, 2) work arrays: predicted positions, velocities, spins, forces
-        (then accelerations), angular accelerations, predicted spin angles.
+        scratch: (5, n, 2) work arrays: evaluated positions, velocities, spins, forces (then
+        accelerations), angular accelerations. anchor: (n, 2) [rad] see ``base.slave_spin``.
         """
         n = tr.shape[1]
         m = 2 * n
@@ -118,6 +147,10 @@ def make_step_kernel(plan):
         w_ev = scratch[2]
         force = scratch[3]
         alpha = scratch[4]
+        spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since)
+        work = (x_ev, v_ev, w_ev, force, alpha)
+        lists = (nbr, nbr_count, nbr_start, wall_items, wall_count)
+        events = (pair_events, n_pair_events, wall_events, n_wall_events)
         # flat (K, 2n) / (2n,) views for the vectorised integrator loops
         tr_f = tr.reshape((tr.shape[0], m))
         rot_f = rot.reshape((rot.shape[0], m))
@@ -126,23 +159,20 @@ def make_step_kernel(plan):
         w_f = w_ev.reshape(m)
         force_f = force.reshape(m)
         alpha_f = alpha.reshape(m)
-        angle_f = scratch[5].reshape(m)
         if nsteps == 0:
-            if PAIRS and stale[0]:
-                if not build_neighbours(tr[0], prm.cutoff, period, nbr, nbr_count, OBSERVE,
-                                        nbr_start):
+            if LISTS and stale[0]:
+                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, nbr,
+                                     nbr_count, nbr_start, walls, wall_items, wall_count,
+                                     ref_pos):
                     return NEIGHBOURS_FULL, 0, -1, 0.0
-                rebuilt(tr, image, ref_pos, period)
                 stale[0] = False
                 builds[0] += 1
             for j in range(m):
                 x_f[j] = tr_f[0, j]
                 v_f[j] = tr_f[1, j] * prm.inv_dt
                 w_f[j] = rot_f[1, j] * prm.inv_dt
-            worst, worst_i = evaluate(
-                PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step0, x_ev, v_ev, w_ev, force,
-                alpha, rolling, slip_u, nbr, nbr_count, nbr_start, walls, wall_since,
-                pair_events, n_pair_events, wall_events, n_wall_events, prm, drive)
+            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step0, spheres,
+                                      work, lists, walls, events, prm, drive)
             for j in range(m):
                 tr_f[2, j] = prm.half_dt2 * force_f[j]
                 if BASE:
@@ -157,43 +187,52 @@ def make_step_kernel(plan):
                     return EVENTS_FULL, s, -1, 0.0
                 if WALLS and wall_events.shape[0] - n_wall_events[0] < n:
                     return EVENTS_FULL, s, -1, 0.0
-            if PAIRS and stale[0]:
-                if not build_neighbours(tr[0], prm.cutoff, period, nbr, nbr_count, OBSERVE,
-                                        nbr_start):
+            if LISTS and stale[0]:
+                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, nbr,
+                                     nbr_count, nbr_start, walls, wall_items, wall_count,
+                                     ref_pos):
                     return NEIGHBOURS_FULL, s, -1, 0.0
-                rebuilt(tr, image, ref_pos, period)
                 stale[0] = False
                 builds[0] += 1
 
             if GEAR:
                 gear_predict(tr_f, x_f, v_f, prm.inv_dt)
-                if BASE:
-                    gear_predict(rot_f, angle_f, w_f, prm.inv_dt)
             else:
                 verlet_predict(tr_f, x_f, v_f, prm.inv_dt)
-                if BASE:
-                    verlet_predict(rot_f, angle_f, w_f, prm.inv_dt)
-            worst, worst_i = evaluate(
-                PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, x_ev, v_ev, w_ev, force,
-                alpha, rolling, slip_u, nbr, nbr_count, nbr_start, walls, wall_since,
-                pair_events, n_pair_events, wall_events, n_wall_events, prm, drive)
+            if BASE:  # spin stacks of sliding spheres only: rolling ones are slaved
+                for i in range(n):
+                    if not rolling[i]:
+                        for c in range(2):
+                            if GEAR:
+                                a, w = gear_predict_one(rot, i, c)
+                            else:
+                                a, w = verlet_predict_one(rot, i, c)
+                            w_ev[i, c] = w * prm.inv_dt
+            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres,
+                                      work, lists, walls, events, prm, drive)
             if worst > prm.max_overlap:
                 return OVERLAP, s, worst_i, worst
 
             if GEAR:
                 gear_correct(tr_f, force_f, prm.half_dt2)
-                if BASE:
-                    gear_correct(rot_f, alpha_f, prm.half_dt2)
             else:
                 verlet_correct(tr_f, force_f, prm.half_dt2)
-                if BASE:
-                    verlet_correct(rot_f, alpha_f, prm.half_dt2)
+            if BASE:
+                for i in range(n):
+                    if not rolling[i]:
+                        for c in range(2):
+                            if GEAR:
+                                gear_correct_one(rot, i, c, alpha[i, c], prm.half_dt2)
+                            else:
+                                verlet_correct_one(rot, i, c, alpha[i, c], prm.half_dt2)
 
             for i in range(n):
                 if BASE and not rolling[i] and prm.mu_d_mg > 0.0:
                     if slip_reversed(tr[1, i, 0], tr[1, i, 1], rot[1, i, 0], rot[1, i, 1],
                                      slip_u[i, 0], slip_u[i, 1], prm.radius):
                         snap_to_rolling(tr, rot, i, prm.radius)
+                        anchor_spin(tr, rot, anchor, i, tr[0, i, 1] + image[i] * period,
+                                    prm.radius)
                         rolling[i] = True
                 v2 = tr[1, i, 0] * tr[1, i, 0] + tr[1, i, 1] * tr[1, i, 1]
                 if not v2 <= prm.vmax_dt2:
@@ -207,7 +246,7 @@ def make_step_kernel(plan):
                     elif tr[0, i, 1] < 0.0:
                         tr[0, i, 1] += period
                         image[i] -= 1
-                if PAIRS:
+                if LISTS:
                     dx = tr[0, i, 0] - ref_pos[i, 0]
                     dy = tr[0, i, 1] + image[i] * period - ref_pos[i, 1]
                     if dx * dx + dy * dy > prm.half_skin2:

@@ -18,68 +18,102 @@ x_near: (2 nbins,) [m] no listed wall point of a slot has |x| below it."""
 
 
 @inline_kernel
-def wall_forces(pos, vel, force, walls, inv_bin, radius, k_n, gamma_m, inv_d,
-                track, wall_since, step, events, n_events):
-    """Add the wall forces to ``force`` (n, 2) [N].
-
-    A sphere feels a segment where its centre projects inside it, and a vertex only where it
-    projects outside both segments meeting there, so a corner is never felt twice. Spheres
-    farther than a radius from every wall point of their slot are skipped at once. With
-    ``track``, ``wall_since`` (n,) holds the step at which each sphere's wall contact began (-1:
-    none), and the end of a contact is written to ``events`` (cap, 5) as (i, first step in
-    contact, first step apart, vx, vy). Returns (largest overlap [m], its particle).
-    """
+def build_wall_lists(pos, walls, inv_bin, reach, items, count):
+    """For each sphere, the wall segments (item s) and vertices (item -1 - v) within ``reach``
+    [m] of its centre, from its slot's lists: items (n, maxw) int64, count (n,) int64.
+    Returns False if some sphere has more than maxw items."""
     n = pos.shape[0]
+    maxw = items.shape[1]
     nbins = walls.x_near.shape[0] // 2
-    r2 = radius * radius
-    worst = 0.0
-    worst_i = -1
+    reach2 = reach * reach
+    ok = True
     for i in range(n):
         px = pos[i, 0]
         py = pos[i, 1]
         b = min(max(int(py * inv_bin), 0), nbins - 1)
         if px < 0.0:
             b += nbins
-        touching = False
-        if abs(px) + radius > walls.x_near[b]:
-            vx = vel[i, 0]
-            vy = vel[i, 1]
-            fx = 0.0
-            fy = 0.0
+        c = 0
+        if abs(px) + reach > walls.x_near[b]:
             for q in range(walls.seg_start[b], walls.seg_start[b + 1]):
                 s = walls.seg_items[q]
                 rx = px - walls.seg_a[s, 0]
                 ry = py - walls.seg_a[s, 1]
-                h = rx * walls.seg_n[s, 0] + ry * walls.seg_n[s, 1]
-                if h >= radius or h <= -radius:
-                    continue
-                t = rx * walls.seg_e[s, 0] + ry * walls.seg_e[s, 1]
-                if t <= 0.0 or t >= walls.seg_len[s]:
-                    continue
-                sign = 1.0 if h > 0.0 else -1.0
-                nx = sign * walls.seg_n[s, 0]
-                ny = sign * walls.seg_n[s, 1]
-                overlap = radius - abs(h)
-                f = hertz_force(overlap, -(vx * nx + vy * ny), k_n, gamma_m, inv_d)
-                fx += f * nx
-                fy += f * ny
-                touching = True
-                if overlap > worst:
-                    worst = overlap
-                    worst_i = i
+                t = min(max(rx * walls.seg_e[s, 0] + ry * walls.seg_e[s, 1], 0.0),
+                        walls.seg_len[s])
+                dx = rx - t * walls.seg_e[s, 0]
+                dy = ry - t * walls.seg_e[s, 1]
+                if dx * dx + dy * dy < reach2:
+                    if c < maxw:
+                        items[i, c] = s
+                    c += 1
             for q in range(walls.vert_start[b], walls.vert_start[b + 1]):
                 v = walls.vert_items[q]
-                rx = px - walls.vert_p[v, 0]
-                ry = py - walls.vert_p[v, 1]
-                d2 = rx * rx + ry * ry
-                if d2 >= r2 or d2 == 0.0:
-                    continue
-                if (rx * walls.vert_e1[v, 0] + ry * walls.vert_e1[v, 1] > 0.0 or
-                        rx * walls.vert_e2[v, 0] + ry * walls.vert_e2[v, 1] > 0.0):
-                    continue
-                dist = math.sqrt(d2)
-                nx = rx / dist
-                ny = ry / dist
+                dx = px - walls.vert_p[v, 0]
+                dy = py - walls.vert_p[v, 1]
+                if dx * dx + dy * dy < reach2:
+                    if c < maxw:
+                        items[i, c] = -1 - v
+                    c += 1
+        if c > maxw:
+            ok = False
+        count[i] = min(c, maxw)
+    return ok
+
+
+@inline_kernel
+def wall_forces(pos, vel, force, walls, items, count, radius, k_n, gamma_m, inv_d,
+                track, wall_since, step, events, n_events):
+    """Add the wall forces to ``force`` (n, 2) [N], scanning each sphere's wall list
+    (:func:`build_wall_lists`).
+
+    A sphere feels a segment where its centre projects inside it, and a vertex only where it
+    projects outside both segments meeting there, so a corner is never felt twice. With
+    ``track``, ``wall_since`` (n,) holds the step at which each sphere's wall contact began (-1:
+    none), and the end of a contact is written to ``events`` (cap, 5) as (i, first step in
+    contact, first step apart, vx, vy). Returns (largest overlap [m], its particle).
+    """
+    n = pos.shape[0]
+    r2 = radius * radius
+    worst = 0.0
+    worst_i = -1
+    for i in range(n):
+        touching = False
+        if count[i] > 0:
+            px = pos[i, 0]
+            py = pos[i, 1]
+            vx = vel[i, 0]
+            vy = vel[i, 1]
+            fx = 0.0
+            fy = 0.0
+            for q in range(count[i]):
+                s = items[i, q]
+                if s >= 0:
+                    rx = px - walls.seg_a[s, 0]
+                    ry = py - walls.seg_a[s, 1]
+                    h = rx * walls.seg_n[s, 0] + ry * walls.seg_n[s, 1]
+                    if h >= radius or h <= -radius:
+                        continue
+                    t = rx * walls.seg_e[s, 0] + ry * walls.seg_e[s, 1]
+                    if t <= 0.0 or t >= walls.seg_len[s]:
+                        continue
+                    dist = abs(h)
+                    sign = 1.0 if h > 0.0 else -1.0
+                    nx = sign * walls.seg_n[s, 0]
+                    ny = sign * walls.seg_n[s, 1]
+                else:
+                    v = -1 - s
+                    rx = px - walls.vert_p[v, 0]
+                    ry = py - walls.vert_p[v, 1]
+                    d2 = rx * rx + ry * ry
+                    if d2 >= r2 or d2 == 0.0:
+                        continue
+                    if (rx * walls.vert_e1[v, 0] + ry * walls.vert_e1[v, 1] > 0.0 or
+                            rx * walls.vert_e2[v, 0] + ry * walls.vert_e2[v, 1] > 0.0):
+                        continue
+                    dist = math.sqrt(d2)
+                    nx = rx / dist
+                    ny = ry / dist
                 overlap = radius - dist
                 f = hertz_force(overlap, -(vx * nx + vy * ny), k_n, gamma_m, inv_d)
                 fx += f * nx
