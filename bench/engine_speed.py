@@ -65,6 +65,13 @@ def measure(variants: dict[str, Simulator], seconds: float, repeats: int) -> dic
     return {k: statistics.median(v) for k, v in times.items()}
 
 
+def speed_row(section: str, variant: str, n: int, per_s: float, dt: float) -> dict:
+    """A result row from the wall time per simulated second ``per_s`` of n spheres at dt."""
+    return {"section": section, "variant": variant, "spheres": n,
+            "particle_steps_per_s": n / per_s / dt, "real_time_factor": 1.0 / per_s,
+            "ns_per_particle_step": per_s * dt / n * 1e9}
+
+
 def compile_times(method: str) -> dict[str, float]:
     """Cold compile (empty numba cache) and warm load of the standard scene's kernel, each in a
     fresh interpreter."""
@@ -95,10 +102,7 @@ def main() -> None:
     sims = {m: warmed(standard(m), 0.5) for m in ("gear5", "verlet")}
     n = sims["gear5"].scene.particles.count
     for m, per_s in measure(sims, seconds, args.repeats).items():
-        rows.append({"section": "standard", "variant": m, "spheres": n,
-                     "particle_steps_per_s": n / per_s / sims[m].dt,
-                     "real_time_factor": 1.0 / per_s,
-                     "ns_per_particle_step": per_s * sims[m].dt / n * 1e9})
+        rows.append(speed_row("standard", m, n, per_s, sims[m].dt))
         print(f"  {m:7s} {n} spheres: {1 / per_s:6.2f} x real time, "
               f"{n / per_s / sims[m].dt:.3g} particle-steps/s", flush=True)
 
@@ -113,10 +117,7 @@ def main() -> None:
         sim._advance(0)
         variants[f"without {flag}"] = sim
     for name, per_s in measure(variants, seconds / 2, args.repeats).items():
-        rows.append({"section": "ablation", "variant": name, "spheres": n,
-                     "particle_steps_per_s": n / per_s / base.dt,
-                     "real_time_factor": 1.0 / per_s,
-                     "ns_per_particle_step": per_s * base.dt / n * 1e9})
+        rows.append(speed_row("ablation", name, n, per_s, base.dt))
         print(f"  {name:16s} {per_s * base.dt / n * 1e9:6.1f} ns per particle-step", flush=True)
 
     print("== scaling (gear5 and verlet, fill 0.6)", flush=True)
@@ -126,10 +127,7 @@ def main() -> None:
         k = sims["gear5"].scene.particles.count
         span = seconds * min(1.0, 400 / k)
         for m, per_s in measure(sims, span, max(3, args.repeats // 2)).items():
-            rows.append({"section": "scaling", "variant": m, "spheres": k,
-                         "particle_steps_per_s": k / per_s / sims[m].dt,
-                         "real_time_factor": 1.0 / per_s,
-                         "ns_per_particle_step": per_s * sims[m].dt / k * 1e9})
+            rows.append(speed_row("scaling", m, k, per_s, sims[m].dt))
             print(f"  {m:7s} {k:6d} spheres: {per_s * sims[m].dt / k * 1e9:6.1f} ns per "
                   f"particle-step", flush=True)
 

@@ -27,7 +27,7 @@ def _simulate(args: argparse.Namespace) -> int:
     setup = time.perf_counter() - t0
     steps = round(args.duration / scene.integrator.dt)
     t0 = time.perf_counter()
-    with tqdm(total=steps, unit="step", unit_scale=True, disable=args.quiet,
+    with tqdm(total=steps, unit="step", unit_scale=True, disable=args.quiet, mininterval=1.0,
               desc=f"{args.scene} ({sim.scene.particles.count} spheres)") as bar:
         sim.run(args.duration, progress=bar.update)
     wall = time.perf_counter() - t0

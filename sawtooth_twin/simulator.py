@@ -89,7 +89,7 @@ class Simulator:
         self.state.anchor[:, 1] = -pos[:, 0] / p.radius
         self._y0 = pos[:, 1].copy()
         self.neighbours = NeighbourList.empty(n)
-        self._scratch = np.zeros((5, n, 2))  # kernel work arrays
+        self._scratch = np.zeros((4, n, 2))  # kernel work arrays
         cap = max(1 << 16, 4 * n * self.neighbours.nbr.shape[1])
         self._pair_events = np.zeros((cap, 4))
         self._wall_events = np.zeros((max(1 << 14, 4 * n), 5))

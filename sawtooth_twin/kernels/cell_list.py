@@ -4,6 +4,7 @@ import math
 import numpy as np
 
 from ..jit import kernel
+from .contact import minimum_image
 
 
 @kernel
@@ -59,7 +60,6 @@ def build_neighbours(pos, cutoff, period, nbr, nbr_count, track, nbr_start_step)
         c = a * ncy + b
         nxt[i] = head[c]
         head[c] = i
-    half = 0.5 * period
     cut2 = cutoff * cutoff
     ok = True
     dys = np.array([-1, 0, 1]) if ncy >= 3 else np.array([0])
@@ -83,10 +83,7 @@ def build_neighbours(pos, cutoff, period, nbr, nbr_count, track, nbr_start_step)
                         dx = xi - pos[j, 0]
                         dy = yi - pos[j, 1]
                         if periodic:
-                            if dy > half:
-                                dy -= period
-                            elif dy < -half:
-                                dy += period
+                            dy = minimum_image(dy, period)
                         if dx * dx + dy * dy < cut2:
                             if cnt < maxn:
                                 nbr[i, cnt] = j

@@ -1,4 +1,4 @@
-"""The contact law: pure functions of one contact.
+"""The contact law: pure functions of one contact (and the periodic minimum image).
 
 F_n = sqrt(delta / d) (k_n delta + gamma_n m_eff delta_dot), clamped at 0 (never attractive),
 where delta = overlap [m] and delta_dot = d(delta)/dt [m/s] is positive while the spheres
@@ -25,3 +25,13 @@ def hertz_energy(overlap: float, k_n: float, inv_d: float) -> float:
     if overlap <= 0.0:
         return 0.0
     return 0.4 * k_n * math.sqrt(inv_d) * overlap * overlap * math.sqrt(overlap)
+
+
+@inline_kernel
+def minimum_image(dy: float, period: float) -> float:
+    """The periodic image of a y separation dy [m] nearest to zero (period [m] along y)."""
+    if dy > 0.5 * period:
+        return dy - period
+    if dy < -0.5 * period:
+        return dy + period
+    return dy

@@ -13,9 +13,9 @@ STACK_DEPTH = {"gear5": 6, "verlet": 3}
 
 
 @inline_kernel
-def gear_predict(r, x_out, v_out, inv_dt):
-    """Pascal-matrix prediction of every column of r (K, m); writes the predicted x [m] and
-    v [m/s] (or angle, spin) into x_out, v_out (m,)."""
+def gear_predict(r, v_out, inv_dt):
+    """Pascal-matrix prediction of every column of r (K, m) (r[0] is then the predicted x);
+    writes the predicted v [m/s] into v_out (m,)."""
     for j in range(r.shape[1]):
         r0 = r[0, j]
         r1 = r[1, j]
@@ -30,7 +30,6 @@ def gear_predict(r, x_out, v_out, inv_dt):
         r[2, j] = r2 + 3.0 * r3 + 6.0 * r4 + 10.0 * r5
         r[3, j] = r3 + 4.0 * r4 + 10.0 * r5
         r[4, j] = r4 + 5.0 * r5
-        x_out[j] = x
         v_out[j] = v * inv_dt
 
 
@@ -49,15 +48,14 @@ def gear_correct(r, acc, half_dt2):
 
 
 @inline_kernel
-def verlet_predict(r, x_out, v_out, inv_dt):
-    """Drift to x(t + dt) and kick half a step; x_out, v_out get x(t + dt), v(t) + dt a(t)."""
+def verlet_predict(r, v_out, inv_dt):
+    """Drift r[0] to x(t + dt) and kick half a step; v_out gets v(t) + dt a(t)."""
     for j in range(r.shape[1]):
         r1 = r[1, j]
         r2 = r[2, j]
         x = r[0, j] + r1 + r2
         r[0, j] = x
         r[1, j] = r1 + r2
-        x_out[j] = x
         v_out[j] = (r1 + 2.0 * r2) * inv_dt
 
 

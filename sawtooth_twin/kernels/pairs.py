@@ -2,7 +2,7 @@
 import math
 
 from ..jit import inline_kernel
-from .contact import hertz_force
+from .contact import hertz_force, minimum_image
 
 
 @inline_kernel
@@ -16,7 +16,6 @@ def pair_forces(pos, vel, force, nbr, nbr_count, period, periodic, diameter, k_n
     Returns (largest overlap [m], a particle of that contact).
     """
     n = pos.shape[0]
-    half = 0.5 * period
     d2 = diameter * diameter
     worst = 0.0
     worst_i = -1
@@ -32,10 +31,7 @@ def pair_forces(pos, vel, force, nbr, nbr_count, period, periodic, diameter, k_n
             dx = xi - pos[j, 0]
             dy = yi - pos[j, 1]
             if periodic:
-                if dy > half:
-                    dy -= period
-                elif dy < -half:
-                    dy += period
+                dy = minimum_image(dy, period)
             r2 = dx * dx + dy * dy
             if r2 < d2:
                 r = math.sqrt(r2)

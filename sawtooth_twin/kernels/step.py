@@ -31,7 +31,8 @@ half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m], wall_reach = 
 @inline_kernel
 def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratch, lists, walls,
              events, prm, drive):
-    """Accelerations at the evaluation point (x_ev, v_ev, w_ev): force (n, 2) becomes the
+    """Accelerations at the evaluation point (x_ev, v_ev, w_ev): force (n, 2), zeroed by the
+    caller (fused with its own loops), becomes the
     translational acceleration [m/s^2], alpha (n, 2) the angular one [rad/s^2]. w_ev is read
     for sliding spheres only; a sphere that starts to slide gets its spin stack written from
     its (predicted) translation. The flags are the caller's compile-time constants.
@@ -45,9 +46,6 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratc
     pair_events, n_pair_events, wall_events, n_wall_events = events
     n = x_ev.shape[0]
     period = prm.period if PERIODIC else 0.0
-    for i in range(n):
-        force[i, 0] = 0.0
-        force[i, 1] = 0.0
     worst = 0.0
     worst_i = -1
     if PAIRS:
@@ -136,17 +134,17 @@ def make_step_kernel(plan):
         ``nsteps = 0`` only sets the accelerations r_2 from the forces of the current state,
         as an integrator needs before its first step.
 
-        scratch: (5, n, 2) work arrays: evaluated positions, velocities, spins, forces (then
-        accelerations), angular accelerations. anchor: (n, 2) [rad] see ``base.slave_spin``.
+        scratch: (4, n, 2) work arrays: evaluated velocities, spins, forces (then
+        accelerations), angular accelerations. anchor: (n, 2) [rad], see ``base.slave_spin``.
         """
         n = tr.shape[1]
         m = 2 * n
         period = prm.period if PERIODIC else 0.0
-        x_ev = scratch[0]
-        v_ev = scratch[1]
-        w_ev = scratch[2]
-        force = scratch[3]
-        alpha = scratch[4]
+        x_ev = tr[0]  # the predictors leave the evaluation positions in r_0
+        v_ev = scratch[0]
+        w_ev = scratch[1]
+        force = scratch[2]
+        alpha = scratch[3]
         spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since)
         work = (x_ev, v_ev, w_ev, force, alpha)
         lists = (nbr, nbr_count, nbr_start, wall_items, wall_count)
@@ -154,7 +152,6 @@ def make_step_kernel(plan):
         # flat (K, 2n) / (2n,) views for the vectorised integrator loops
         tr_f = tr.reshape((tr.shape[0], m))
         rot_f = rot.reshape((rot.shape[0], m))
-        x_f = x_ev.reshape(m)
         v_f = v_ev.reshape(m)
         w_f = w_ev.reshape(m)
         force_f = force.reshape(m)
@@ -168,9 +165,9 @@ def make_step_kernel(plan):
                 stale[0] = False
                 builds[0] += 1
             for j in range(m):
-                x_f[j] = tr_f[0, j]
                 v_f[j] = tr_f[1, j] * prm.inv_dt
                 w_f[j] = rot_f[1, j] * prm.inv_dt
+                force_f[j] = 0.0
             worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step0, spheres,
                                       work, lists, walls, events, prm, drive)
             for j in range(m):
@@ -196,18 +193,19 @@ def make_step_kernel(plan):
                 builds[0] += 1
 
             if GEAR:
-                gear_predict(tr_f, x_f, v_f, prm.inv_dt)
+                gear_predict(tr_f, v_f, prm.inv_dt)
             else:
-                verlet_predict(tr_f, x_f, v_f, prm.inv_dt)
-            if BASE:  # spin stacks of sliding spheres only: rolling ones are slaved
-                for i in range(n):
-                    if not rolling[i]:
-                        for c in range(2):
-                            if GEAR:
-                                a, w = gear_predict_one(rot, i, c)
-                            else:
-                                a, w = verlet_predict_one(rot, i, c)
-                            w_ev[i, c] = w * prm.inv_dt
+                verlet_predict(tr_f, v_f, prm.inv_dt)
+            for i in range(n):
+                force[i, 0] = 0.0
+                force[i, 1] = 0.0
+                if BASE and not rolling[i]:  # rolling spheres' spin stacks are slaved
+                    for c in range(2):
+                        if GEAR:
+                            a, w = gear_predict_one(rot, i, c)
+                        else:
+                            a, w = verlet_predict_one(rot, i, c)
+                        w_ev[i, c] = w * prm.inv_dt
             worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres,
                                       work, lists, walls, events, prm, drive)
             if worst > prm.max_overlap:
@@ -217,19 +215,16 @@ def make_step_kernel(plan):
                 gear_correct(tr_f, force_f, prm.half_dt2)
             else:
                 verlet_correct(tr_f, force_f, prm.half_dt2)
-            if BASE:
-                for i in range(n):
-                    if not rolling[i]:
-                        for c in range(2):
-                            if GEAR:
-                                gear_correct_one(rot, i, c, alpha[i, c], prm.half_dt2)
-                            else:
-                                verlet_correct_one(rot, i, c, alpha[i, c], prm.half_dt2)
-
             for i in range(n):
-                if BASE and not rolling[i] and prm.mu_d_mg > 0.0:
-                    if slip_reversed(tr[1, i, 0], tr[1, i, 1], rot[1, i, 0], rot[1, i, 1],
-                                     slip_u[i, 0], slip_u[i, 1], prm.radius):
+                if BASE and not rolling[i]:
+                    for c in range(2):
+                        if GEAR:
+                            gear_correct_one(rot, i, c, alpha[i, c], prm.half_dt2)
+                        else:
+                            verlet_correct_one(rot, i, c, alpha[i, c], prm.half_dt2)
+                    if prm.mu_d_mg > 0.0 and slip_reversed(
+                            tr[1, i, 0], tr[1, i, 1], rot[1, i, 0], rot[1, i, 1], slip_u[i, 0],
+                            slip_u[i, 1], prm.radius):
                         snap_to_rolling(tr, rot, i, prm.radius)
                         anchor_spin(tr, rot, anchor, i, tr[0, i, 1] + image[i] * period,
                                     prm.radius)
