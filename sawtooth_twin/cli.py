@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from dataclasses import replace
 
 import numpy as np
 from tqdm import tqdm
@@ -17,7 +18,6 @@ from .simulator import Simulator
 def _simulate(args: argparse.Namespace) -> int:
     scene = Scene.from_yaml(find_scene(args.scene))
     if args.method or args.dt:
-        from dataclasses import replace
         integ = replace(scene.integrator, **{k: v for k, v in
                                              (("method", args.method), ("dt", args.dt)) if v})
         scene = scene.with_changes(integrator=integ)

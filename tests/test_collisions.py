@@ -1,6 +1,4 @@
 """Single collisions against the scipy reference (tests/reference.py) and closed forms."""
-import math
-
 import numpy as np
 import pytest
 
@@ -99,6 +97,4 @@ def test_restitution_error_shrinks_with_dt():
 def test_restitution_falls_with_speed_like_viscoelastic_spheres():
     """Viscoelastic spheres: e decreases with impact speed (Ramirez et al.)."""
     es = [sphere_sphere(v, TABLE_I["gamma_n"])[0] for v in SPEEDS]
-    assert all(a > b for a, b in zip(es, es[1:]))
-    assert not math.isnan(sum(es))
     assert np.all(np.diff(es) < 0)
