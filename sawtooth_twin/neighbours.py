@@ -3,7 +3,8 @@
 Rule: the half list holds every pair closer than d (1 + SKIN_FRACTION), and each sphere's wall
 list every wall segment and vertex closer than R + skin; both are rebuilt (from a cell list and
 the channel's y slots, O(n)) before the step in which some sphere has moved more than half the
-skin since the last build, so no contact can begin unlisted.
+skin since the last build, or has wrapped around the periodic corridor (its wall list names the
+walls at its old image), so no contact can begin unlisted.
 """
 from __future__ import annotations
 
@@ -18,12 +19,16 @@ INITIAL_MAX_WALL_ITEMS = 8
 
 @dataclass
 class NeighbourList:
-    """nbr: (n, maxn) int64 partner indices j > i; count: (n,) int64; start_step: (n, maxn) int64
-    step at which a listed pair came into contact (-1: not in contact); wall_items: (n, maxw)
-    int64 wall segments s >= 0 and vertices -1 - v near each sphere; wall_count: (n,) int64;
-    ref_positions: (n, 2) [m]
-    unwrapped positions at the last build; stale: (1,) bool, rebuild before the next step;
-    builds: (1,) int64 number of builds so far."""
+    """The pair and wall lists of n spheres.
+
+    nbr: (n, maxn) int64 partner indices j > i; count: (n,) int64.
+    start_step: (n, maxn) int64 step at which a listed pair came into contact (-1: not in
+    contact).
+    wall_items: (n, maxw) int64 wall segments s >= 0 and vertices -1 - v near each sphere;
+    wall_count: (n,) int64.
+    ref_positions: (n, 2) [m] unwrapped positions at the last build.
+    stale: (1,) bool, rebuild before the next step; builds: (1,) int64 builds so far.
+    """
     nbr: np.ndarray
     count: np.ndarray
     start_step: np.ndarray

@@ -10,6 +10,7 @@ from . import stability
 from .errors import SceneError, SimulationUnstable
 from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
 from .kernels import step as step_kernel
+from .kernels.base import slave_rolling_spins
 from .kernels.integrators import STACK_DEPTH
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION, NeighbourList
@@ -154,20 +155,13 @@ class Simulator:
         return self.state.trans[1] / self.dt
 
     def _spin_level(self, k: int) -> np.ndarray:
-        """Level k of the spin stack, with rolling spheres' slaved to their translation."""
+        """Level k of the spin stack, rolling spheres' written from their translation."""
         s = self.state
-        out = s.rot[k].copy()
+        rot = s.rot.copy()
         if self.scene.base is not None:
-            r = self.scene.particles.radius
-            roll = s.rolling
-            if k == 0:
-                y = self.unwrapped_positions[:, 1]
-                out[roll, 0] = s.anchor[roll, 0] - y[roll] / r
-                out[roll, 1] = s.anchor[roll, 1] + s.trans[0, roll, 0] / r
-            else:
-                out[roll, 0] = -s.trans[k, roll, 1] / r
-                out[roll, 1] = s.trans[k, roll, 0] / r
-        return out
+            slave_rolling_spins(s.trans, rot, s.anchor, s.image, self._params.period, s.rolling,
+                                self.scene.particles.radius)
+        return rot[k]
 
     @property
     def spins(self) -> np.ndarray:
@@ -263,9 +257,8 @@ class Simulator:
         return self._kernel(
             nsteps, int(s.step[0]), s.trans, s.rot, s.anchor, s.image, s.rolling, s.slip_u,
             self._scratch, nl.nbr, nl.count, nl.start_step, nl.wall_items, nl.wall_count,
-            nl.ref_positions,
-            nl.stale, nl.builds, walls, s.wall_since, self._pair_events, self._n_pair,
-            self._wall_events, self._n_wall, self._params, self._drive)
+            nl.ref_positions, nl.stale, nl.builds, walls, s.wall_since, self._pair_events,
+            self._n_pair, self._wall_events, self._n_wall, self._params, self._drive)
 
     def _drain_events(self) -> None:
         for buf, count, log in ((self._pair_events, self._n_pair, self._pair_log),

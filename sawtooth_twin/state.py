@@ -8,13 +8,19 @@ import numpy as np
 
 @dataclass
 class State:
-    """trans: (K, n, 2) [m] scaled derivatives r_k = dt^k/k! d^k x/dt^k of the positions (r_0 is
-    wrapped into [0, period) along y); rot: (K, n, 2) [rad] the same for the integrated spin angle
-    (r_1 / dt is the spin w_x, w_y [rad/s]), up to date for sliding spheres only: a rolling
-    sphere's spin is slaved to its translation (see ``kernels.base.slave_spin``); anchor: (n, 2)
-    [rad] the constant of a rolling sphere's spin angle; image: (n,) int64 periodic images crossed along y;
-    rolling: (n,) bool base contact mode; slip_u: (n, 2) unit slip direction of sliding spheres;
-    wall_since: (n,) int64 step at which the current side-wall contact began (-1: none); step: (1,) int64 steps done."""
+    """The state of n spheres with a K-deep derivative stack.
+
+    trans: (K, n, 2) [m] scaled derivatives r_k = dt^k/k! d^k x/dt^k of the positions (r_0 is
+    wrapped into [0, period) along y).
+    rot: (K, n, 2) [rad] the same for the integrated spin angle (r_1 / dt is the spin w_x, w_y
+    [rad/s]); up to date for sliding spheres only: a rolling sphere's spin is slaved to its
+    translation (see ``kernels.base.slave_spin``).
+    anchor: (n, 2) [rad] the constant of a rolling sphere's spin angle.
+    image: (n,) int64 periodic images crossed along y.
+    rolling: (n,) bool base contact mode; slip_u: (n, 2) unit slip direction of sliding spheres.
+    wall_since: (n,) int64 step at which the current side-wall contact began (-1: none).
+    step: (1,) int64 steps done.
+    """
     trans: np.ndarray
     rot: np.ndarray
     anchor: np.ndarray

@@ -49,6 +49,8 @@ def test_rolling_sphere_moves_five_sevenths_of_the_plate(method):
     slip = v[:, 0] - R * w[:, 1]
     assert np.max(np.abs(slip)) < 1e-9
     assert sim.state.rolling.all()
+    # rolling without slip from rest: the sphere has turned by x / R about y
+    assert sim.spin_angles[0] == pytest.approx([0.0, sim.positions[0, 0] / R], abs=1e-9)
 
 
 @pytest.mark.parametrize("method", ["gear5", "verlet"])

@@ -115,3 +115,20 @@ def test_undamped_sawtooth_conserves_energy(rng):
         energies.append(total_energy(sim))
     assert len(sim.wall_events) > 20
     assert np.max(np.abs(np.array(energies) - e0)) / e0 < 1e-6
+
+
+def test_wall_contact_across_the_periodic_seam():
+    """A sphere grazing a tooth tip while it wraps from y = 0+ to y = period-: the contact
+    must go on with the tip's other image (energy conserved, contact felt)."""
+    sim = Simulator(Scene.from_dict(scene_dict(
+        particles={"positions": [[0.00205, 0.004]], "velocities": [[0.0, -0.3]]},
+        contacts={"wall": {"k_n": K, "gamma_n": 0.0}},
+        channel={"shape": "sawtooth", "cells": 3, "passage_width": 0.016, "depth": 0.0254})))
+    e0 = total_energy(sim)
+    energies = []
+    for _ in range(50):
+        sim.run(0.001)
+        energies.append(total_energy(sim))
+    assert sim.state.image[0] == -1  # it wrapped
+    assert len(sim.wall_events) == 1 and sim.velocities[0, 0] < 0  # the tip pushed it
+    assert np.max(np.abs(np.array(energies) - e0)) / e0 < 1e-6

@@ -6,7 +6,7 @@ stack from its translation when it starts to slide.
 """
 import math
 
-from ..jit import inline_kernel
+from ..jit import inline_kernel, kernel
 
 @inline_kernel
 def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg):
@@ -73,3 +73,11 @@ def anchor_spin(tr, rot, anchor, i, y_unwrapped, radius):
     """Store the constant that :func:`slave_spin` adds to a rolling sphere's spin angle."""
     anchor[i, 0] = rot[0, i, 0] + y_unwrapped / radius
     anchor[i, 1] = rot[0, i, 1] - tr[0, i, 0] / radius
+
+
+@kernel
+def slave_rolling_spins(tr, rot, anchor, image, period, rolling, radius):
+    """Apply :func:`slave_spin` to every rolling sphere (for readers of the state)."""
+    for i in range(tr.shape[1]):
+        if rolling[i]:
+            slave_spin(tr, rot, anchor, i, tr[0, i, 1] + image[i] * period, radius)

@@ -10,9 +10,7 @@ from collections import namedtuple
 from ..jit import inline_kernel, kernel
 from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
 from .cell_list import build_neighbours
-from .integrators import (gear_correct, gear_correct_one, gear_predict, gear_predict_one,
-                          verlet_correct, verlet_correct_one, verlet_predict,
-                          verlet_predict_one)
+from .integrators import correct, correct_all, predict, predict_all
 from .pairs import pair_forces
 from .walls import build_wall_lists, wall_forces
 
@@ -192,36 +190,23 @@ def make_step_kernel(plan):
                 stale[0] = False
                 builds[0] += 1
 
-            if GEAR:
-                gear_predict(tr_f, v_f, prm.inv_dt)
-            else:
-                verlet_predict(tr_f, v_f, prm.inv_dt)
+            predict_all(GEAR, tr_f, v_f, prm.inv_dt)
             for i in range(n):
                 force[i, 0] = 0.0
                 force[i, 1] = 0.0
                 if BASE and not rolling[i]:  # rolling spheres' spin stacks are slaved
-                    for c in range(2):
-                        if GEAR:
-                            a, w = gear_predict_one(rot, i, c)
-                        else:
-                            a, w = verlet_predict_one(rot, i, c)
-                        w_ev[i, c] = w * prm.inv_dt
+                    for j in range(2 * i, 2 * i + 2):
+                        w_f[j] = predict(GEAR, rot_f, j) * prm.inv_dt
             worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres,
                                       work, lists, walls, events, prm, drive)
             if worst > prm.max_overlap:
                 return OVERLAP, s, worst_i, worst
 
-            if GEAR:
-                gear_correct(tr_f, force_f, prm.half_dt2)
-            else:
-                verlet_correct(tr_f, force_f, prm.half_dt2)
+            correct_all(GEAR, tr_f, force_f, prm.half_dt2)
             for i in range(n):
                 if BASE and not rolling[i]:
-                    for c in range(2):
-                        if GEAR:
-                            gear_correct_one(rot, i, c, alpha[i, c], prm.half_dt2)
-                        else:
-                            verlet_correct_one(rot, i, c, alpha[i, c], prm.half_dt2)
+                    for j in range(2 * i, 2 * i + 2):
+                        correct(GEAR, rot_f, j, alpha_f[j], prm.half_dt2)
                     if prm.mu_d_mg > 0.0 and slip_reversed(
                             tr[1, i, 0], tr[1, i, 1], rot[1, i, 0], rot[1, i, 1], slip_u[i, 0],
                             slip_u[i, 1], prm.radius):
@@ -235,12 +220,15 @@ def make_step_kernel(plan):
                         return NOT_FINITE, s, i, v2
                     return RUNAWAY, s, i, math.sqrt(v2) * prm.inv_dt
                 if PERIODIC:
+                    # A wrapped sphere's wall list names the walls at its old image: rebuild.
                     if tr[0, i, 1] >= period:
                         tr[0, i, 1] -= period
                         image[i] += 1
+                        stale[0] = True
                     elif tr[0, i, 1] < 0.0:
                         tr[0, i, 1] += period
                         image[i] -= 1
+                        stale[0] = True
                 if LISTS:
                     dx = tr[0, i, 0] - ref_pos[i, 0]
                     dy = tr[0, i, 1] + image[i] * period - ref_pos[i, 1]
