@@ -49,6 +49,17 @@ def total_energy(sim: Simulator) -> float:
         sim.positions, geom.period if geom else None, geom.walls if geom else None)
 
 
+def energy_drift(sim: Simulator, samples: int, every: float) -> float:
+    """Largest relative deviation of the total energy from its start over ``samples`` runs
+    of ``every`` seconds."""
+    e0 = total_energy(sim)
+    energies = []
+    for _ in range(samples):
+        sim.run(every)
+        energies.append(total_energy(sim))
+    return float(np.max(np.abs(np.array(energies) - e0)) / e0)
+
+
 def test_contact_force_is_minus_energy_gradient(rng):
     for delta in rng.uniform(1e-6, 2e-3, 20):
         h = 1e-9
@@ -84,13 +95,8 @@ def test_undamped_gas_conserves_energy(rng, method, bound):
         particles={"positions": pos.tolist(), "velocities": vel.tolist()},
         contacts={"particle": {"k_n": K, "gamma_n": 0.0}, "wall": {"k_n": K, "gamma_n": 0.0}},
         channel=channel, integrator={"method": method})))
-    e0 = total_energy(sim)
-    energies = []
-    for _ in range(20):
-        sim.run(0.05)
-        energies.append(total_energy(sim))
+    drift = energy_drift(sim, 20, 0.05)
     assert len(sim.pair_events) > 100 and len(sim.wall_events) > 20  # it really collided
-    drift = np.max(np.abs(np.array(energies) - e0)) / e0
     assert drift < bound
 
 
@@ -108,13 +114,9 @@ def test_undamped_sawtooth_conserves_energy(rng):
         particles={"positions": pos.tolist(), "velocities": vel.tolist()},
         contacts={"particle": {"k_n": K, "gamma_n": 0.0}, "wall": {"k_n": K, "gamma_n": 0.0}},
         channel={"shape": "sawtooth", "cells": 3, "passage_width": 0.016, "depth": 0.03})))
-    e0 = total_energy(sim)
-    energies = []
-    for _ in range(20):
-        sim.run(0.05)
-        energies.append(total_energy(sim))
+    drift = energy_drift(sim, 20, 0.05)
     assert len(sim.wall_events) > 20
-    assert np.max(np.abs(np.array(energies) - e0)) / e0 < 1e-6
+    assert drift < 1e-6
 
 
 def test_wall_contact_across_the_periodic_seam():
@@ -124,11 +126,7 @@ def test_wall_contact_across_the_periodic_seam():
         particles={"positions": [[0.00205, 0.004]], "velocities": [[0.0, -0.3]]},
         contacts={"wall": {"k_n": K, "gamma_n": 0.0}},
         channel={"shape": "sawtooth", "cells": 3, "passage_width": 0.016, "depth": 0.0254})))
-    e0 = total_energy(sim)
-    energies = []
-    for _ in range(50):
-        sim.run(0.001)
-        energies.append(total_energy(sim))
+    drift = energy_drift(sim, 50, 0.001)
     assert sim.state.image[0] == -1  # it wrapped
     assert len(sim.wall_events) == 1 and sim.velocities[0, 0] < 0  # the tip pushed it
-    assert np.max(np.abs(np.array(energies) - e0)) / e0 < 1e-6
+    assert drift < 1e-6
