@@ -21,6 +21,8 @@ from .scene import Drive, Scene
 from .state import State
 
 _KERNELS: dict[Plan, Callable] = {}
+CHUNK_STEPS = 20_000  # steps per kernel call: Python overhead and checkpoint copies are rare
+SAMPLE_BUFFER = 256   # samples the kernel can write before Python drains them
 # Stands in for the walls of a channel-less scene: its kernel has no wall code to read it.
 _NO_WALLS = WallArrays(*([np.zeros((0, 2))] * 3), np.zeros(0), *([np.zeros((0, 2))] * 3),
                        *([np.zeros(1, np.int64)] * 4), np.zeros(2))
@@ -88,7 +90,7 @@ class Simulator:
         # rolling spheres: spin angle = anchor + (-y / R, x / R), starting from angle 0
         self.state.anchor[:, 0] = pos[:, 1] / p.radius
         self.state.anchor[:, 1] = -pos[:, 0] / p.radius
-        self._y0 = pos[:, 1].copy()
+        self._mean_y0 = float(np.mean(pos[:, 1]))
         self.neighbours = NeighbourList.empty(n)
         self._scratch = np.zeros((4, n, 2))  # kernel work arrays
         cap = max(1 << 16, 4 * n * self.neighbours.nbr.shape[1])
@@ -104,9 +106,13 @@ class Simulator:
         self._params = self._make_params(scene)
         self._kernel = compiled_kernel(self.plan)
         self.sample_steps = max(1, round(sample_interval / dt))
-        self._samples: list[tuple[float, float, float]] = []
+        self._sample_buffer = np.zeros((SAMPLE_BUFFER, 3))
+        self._n_samples = np.zeros(1, np.int64)
+        self._sample_log: list[np.ndarray] = []
         self._advance(0)  # initial accelerations, and the guards on the initial state
-        self._sample()
+        s = self.state
+        step_kernel.write_sample(s.trans, s.image, self._params.period, p.mass, 1.0 / dt, 0, dt,
+                                 self._sample_buffer, self._n_samples)
 
     # ------------------------------------------------------------------ set-up helpers
     def _make_params(self, scene: Scene) -> step_kernel.Params:
@@ -205,22 +211,22 @@ class Simulator:
     # ------------------------------------------------------------------ running
     def run(self, seconds: float, *, progress: Callable[[int], None] | None = None) -> None:
         """Advance by round(seconds / dt) steps. ``progress(k)`` is called with the steps done
-        since the last call. Raises SimulationUnstable (state restored to the last sample)."""
+        since the last call. Raises SimulationUnstable, with the state as it was at the start
+        of the chunk of at most CHUNK_STEPS steps in which it happened."""
         if not math.isfinite(seconds) or seconds < 0:
             raise SceneError(f"run: seconds = {seconds!r}; allowed: a finite number >= 0")
         remaining = round(seconds / self.dt)
         while remaining > 0:
-            to_sample = self.sample_steps - self.step_count % self.sample_steps
-            chunk = min(remaining, to_sample)
+            chunk = min(remaining, CHUNK_STEPS)
             self._advance(chunk)
             remaining -= chunk
-            if self.step_count % self.sample_steps == 0:
-                self._sample()
             if progress is not None:
                 progress(chunk)
 
     def _advance(self, nsteps: int) -> None:
-        checkpoint = (self.state.copy(), self.neighbours.copy())
+        self._drain_events()
+        logs = (self._pair_log, self._wall_log, self._sample_log)
+        checkpoint = (self.state.copy(), self.neighbours.copy(), [len(g) for g in logs])
         done = 0
         while True:
             status, steps, particle, value = self._call(nsteps - done)
@@ -233,6 +239,8 @@ class Simulator:
                 t = (int(self.state.step[0]) + 1) * self.dt
                 self.state.restore(checkpoint[0])
                 self.neighbours = checkpoint[1]
+                for log, keep in zip(logs, checkpoint[2]):
+                    del log[keep:]  # events and samples past the restored state
                 raise SimulationUnstable(self._describe(status, particle, value, t),
                                          time=t, particle=int(particle))
             if status == step_kernel.DONE and done >= nsteps:
@@ -258,29 +266,26 @@ class Simulator:
             nsteps, int(s.step[0]), s.trans, s.rot, s.anchor, s.image, s.rolling, s.slip_u,
             self._scratch, nl.nbr, nl.count, nl.start_step, nl.wall_items, nl.wall_count,
             nl.ref_positions, nl.stale, nl.builds, walls, s.wall_since, self._pair_events,
-            self._n_pair, self._wall_events, self._n_wall, self._params, self._drive)
+            self._n_pair, self._wall_events, self._n_wall, self._sample_buffer, self._n_samples,
+            self.sample_steps, self._params, self._drive)
 
     def _drain_events(self) -> None:
         for buf, count, log in ((self._pair_events, self._n_pair, self._pair_log),
-                                (self._wall_events, self._n_wall, self._wall_log)):
+                                (self._wall_events, self._n_wall, self._wall_log),
+                                (self._sample_buffer, self._n_samples, self._sample_log)):
             k = int(count[0])
             if k:
                 log.append(buf[:k].copy())
                 count[0] = 0
 
-    def _sample(self) -> None:
-        y = self.state.trans[0, :, 1]
-        if self.geometry is not None:
-            y = y + self.state.image * self.geometry.period
-        v = self.velocities
-        ke = 0.5 * self.scene.particles.mass * float(np.sum(v * v))
-        self._samples.append((self.time, float(np.mean(y - self._y0)), ke))
-
     # ------------------------------------------------------------------ observables
     @property
     def samples(self) -> np.ndarray:
-        """(k, 3): time [s], sphere-averaged y displacement [m], translational KE [J]."""
-        return np.array(self._samples)
+        """(k, 3): time [s], sphere-averaged y displacement [m], translational KE [J], every
+        ``sample_interval`` from t = 0."""
+        s = np.concatenate([*self._sample_log, self._sample_buffer[:self._n_samples[0]]])
+        s[:, 1] -= self._mean_y0
+        return s
 
     def drift_velocity(self, *, since: float = 0.0, blocks: int = 10) -> Estimate:
         """Mean velocity along y [m/s] (negative: towards -y, the paper's drift) after ``since``."""

@@ -116,7 +116,9 @@ def test_undamped_sawtooth_conserves_energy(rng):
         channel={"shape": "sawtooth", "cells": 3, "passage_width": 0.016, "depth": 0.03})))
     drift = energy_drift(sim, 20, 0.05)
     assert len(sim.wall_events) > 20
-    assert drift < 1e-6
+    # gear5's error depends on the collisions met: 3e-7 to 1.2e-6 over seeds here; a corner
+    # counted twice, or a non-conservative wall force, gives 1e-3 and more
+    assert drift < 2e-6
 
 
 def test_wall_contact_across_the_periodic_seam():

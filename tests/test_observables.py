@@ -1,11 +1,14 @@
-"""Observables on synthetic data with known answers."""
+"""Observables on synthetic data with known answers, and the engine's samples."""
 import math
 
 import numpy as np
 import pytest
 
+from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.observables import (contact_durations, drift_velocity, mean_estimate,
                                        post_collision_angles)
+
+from conftest import ROOT
 
 
 def test_drift_velocity_recovers_slope_and_honest_error(rng):
@@ -36,3 +39,19 @@ def test_contact_durations_and_mean():
     est = mean_estimate(np.array([1.0, 2.0, 3.0]))
     assert est.mean == 2.0 and est.stderr == pytest.approx(1 / math.sqrt(3))
     assert math.isnan(mean_estimate(np.array([])).mean)
+
+
+def test_samples_are_the_sphere_mean_displacement_and_kinetic_energy():
+    """The kernel's samples against the same quantities computed here from the public arrays."""
+    sim = Simulator(Scene.from_yaml(ROOT / "config" / "scenes" / "standard.yaml"),
+                    sample_interval=0.01)
+    y0 = sim.unwrapped_positions[:, 1]
+    for _ in range(3):
+        sim.run(0.05)
+        s = sim.samples[-1]
+        v = sim.velocities
+        assert s[0] == pytest.approx(sim.time, abs=1e-12)
+        assert s[1] == pytest.approx(np.mean(sim.unwrapped_positions[:, 1] - y0), abs=1e-12)
+        assert s[2] == pytest.approx(0.5 * sim.scene.particles.mass * np.sum(v * v), rel=1e-12)
+    t = sim.samples[:, 0]
+    assert len(t) == 16 and np.allclose(np.diff(t), 0.01)

@@ -68,6 +68,8 @@ def test_nan_is_caught_with_time_and_particle_and_state_kept():
     assert err.value.particle == 2 and err.value.time == pytest.approx(0.01 + 1e-5)
     assert "NaN" in str(err.value)
     assert np.all(np.isfinite(sim.positions)) and np.array_equal(sim.positions[:2], before[:2])
+    # nothing observed after the restored state survives
+    assert sim.samples[-1, 0] == pytest.approx(sim.time) and np.all(np.isfinite(sim.samples))
 
 
 def test_runaway_energy_is_caught():

@@ -30,8 +30,9 @@ def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg):
     else:
         s = math.sqrt(sx * sx + sy * sy)
         if s > 0.0:
-            ux = sx / s
-            uy = sy / s
+            inv_s = 1.0 / s
+            ux = sx * inv_s
+            uy = sy * inv_s
     return -mu_d_mg * ux, -mu_d_mg * uy, False, ux, uy
 
 

@@ -81,13 +81,58 @@ def correct(GEAR, r, j, acc, half_dt2):
 @inline_kernel
 def predict_all(GEAR, r, v_out, inv_dt):
     """Predict every column of r (K, m); v_out (m,) gets the velocities [m/s] to evaluate
-    the forces with."""
-    for j in range(r.shape[1]):
-        v_out[j] = predict(GEAR, r, j) * inv_dt
+    the forces with. The rows are taken as separate 1-D views so that LLVM vectorises the
+    loop (through r[k, j] it does not)."""
+    r0 = r[0]
+    r1 = r[1]
+    r2 = r[2]
+    if GEAR:
+        r3 = r[3]
+        r4 = r[4]
+        r5 = r[5]
+        for j in range(r.shape[1]):
+            a1 = r1[j]
+            a2 = r2[j]
+            a3 = r3[j]
+            a4 = r4[j]
+            a5 = r5[j]
+            v = a1 + 2.0 * a2 + 3.0 * a3 + 4.0 * a4 + 5.0 * a5
+            r0[j] += a1 + a2 + a3 + a4 + a5
+            r1[j] = v
+            r2[j] = a2 + 3.0 * a3 + 6.0 * a4 + 10.0 * a5
+            r3[j] = a3 + 4.0 * a4 + 10.0 * a5
+            r4[j] = a4 + 5.0 * a5
+            v_out[j] = v * inv_dt
+    else:
+        for j in range(r.shape[1]):
+            a1 = r1[j]
+            a2 = r2[j]
+            r0[j] += a1 + a2
+            r1[j] = a1 + a2
+            v_out[j] = (a1 + 2.0 * a2) * inv_dt
 
 
 @inline_kernel
 def correct_all(GEAR, r, acc, half_dt2):
-    """Correct every column of r with the accelerations acc (m,)."""
-    for j in range(r.shape[1]):
-        correct(GEAR, r, j, acc[j], half_dt2)
+    """Correct every column of r with the accelerations acc (m,) (rows as in predict_all)."""
+    r0 = r[0]
+    r1 = r[1]
+    r2 = r[2]
+    if GEAR:
+        r3 = r[3]
+        r4 = r[4]
+        r5 = r[5]
+        for j in range(r.shape[1]):
+            a = half_dt2 * acc[j]
+            delta = a - r2[j]
+            r0[j] += GEAR_ALPHA[0] * delta
+            r1[j] += GEAR_ALPHA[1] * delta
+            r2[j] = a
+            r3[j] += GEAR_ALPHA[3] * delta
+            r4[j] += GEAR_ALPHA[4] * delta
+            r5[j] += GEAR_ALPHA[5] * delta
+    else:
+        for j in range(r.shape[1]):
+            a = half_dt2 * acc[j]
+            r1[j] += a
+            r2[j] = a

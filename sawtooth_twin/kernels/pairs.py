@@ -35,8 +35,9 @@ def pair_forces(pos, vel, force, nbr, nbr_count, period, periodic, diameter, k_n
             r2 = dx * dx + dy * dy
             if r2 < d2:
                 r = math.sqrt(r2)
-                nx = dx / r
-                ny = dy / r
+                inv_r = 1.0 / r  # one division, not two
+                nx = dx * inv_r
+                ny = dy * inv_r
                 overlap = diameter - r
                 rate = -((vxi - vel[j, 0]) * nx + (vyi - vel[j, 1]) * ny)
                 f = hertz_force(overlap, rate, k_n, gamma_m, inv_d)

@@ -14,6 +14,7 @@ from .integrators import correct, correct_all, predict, predict_all
 from .pairs import pair_forces
 from .walls import build_wall_lists, wall_forces
 
+# EVENTS_FULL: an event or sample buffer is full (drain it and call again)
 DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
 
 Params = namedtuple("Params", [
@@ -95,6 +96,23 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratc
 
 
 @inline_kernel
+def write_sample(tr, image, period, mass, inv_dt, step, dt, samples, n_samples):
+    """Append (time [s], mean unwrapped y [m], translational kinetic energy [J]) of the state
+    after ``step`` to ``samples`` (cap, 3), counted in ``n_samples[0]``."""
+    n = tr.shape[1]
+    y = 0.0
+    v2 = 0.0
+    for i in range(n):
+        y += tr[0, i, 1] + image[i] * period
+        v2 += tr[1, i, 0] * tr[1, i, 0] + tr[1, i, 1] * tr[1, i, 1]
+    k = n_samples[0]
+    samples[k, 0] = step * dt
+    samples[k, 1] = y / n
+    samples[k, 2] = 0.5 * mass * v2 * inv_dt * inv_dt
+    n_samples[0] = k + 1
+
+
+@inline_kernel
 def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, nbr, nbr_count, nbr_start,
                   walls, wall_items, wall_count, ref_pos):
     """Rebuild the pair and wall lists from the current positions and remember the unwrapped
@@ -127,8 +145,10 @@ def make_step_kernel(plan):
     def run_steps(nsteps, step0, tr, rot, anchor, image, rolling, slip_u, scratch,
                   nbr, nbr_count, nbr_start, wall_items, wall_count, ref_pos, stale, builds,
                   walls, wall_since, pair_events, n_pair_events, wall_events, n_wall_events,
-                  prm, drive):
+                  samples, n_samples, sample_every, prm, drive):
         """Advance from step ``step0``. Returns (status, steps done, particle, value).
+        After every step that is a multiple of ``sample_every`` a sample is written (see
+        :func:`write_sample`).
         ``nsteps = 0`` only sets the accelerations r_2 from the forces of the current state,
         as an integrator needs before its first step.
 
@@ -144,7 +164,6 @@ def make_step_kernel(plan):
         force = scratch[2]
         alpha = scratch[3]
         spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since)
-        work = (x_ev, v_ev, w_ev, force, alpha)
         lists = (nbr, nbr_count, nbr_start, wall_items, wall_count)
         events = (pair_events, n_pair_events, wall_events, n_wall_events)
         # flat (K, 2n) / (2n,) views for the vectorised integrator loops
@@ -154,6 +173,7 @@ def make_step_kernel(plan):
         w_f = w_ev.reshape(m)
         force_f = force.reshape(m)
         alpha_f = alpha.reshape(m)
+        work = (x_ev, v_ev, w_ev, force, alpha)
         if nsteps == 0:
             if LISTS and stale[0]:
                 if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, nbr,
@@ -177,6 +197,8 @@ def make_step_kernel(plan):
             return DONE, 0, -1, 0.0
         for s in range(nsteps):
             step = step0 + s + 1  # the step that ends at time step * dt
+            if n_samples[0] >= samples.shape[0]:
+                return EVENTS_FULL, s, -1, 0.0
             if OBSERVE:
                 if PAIRS and pair_events.shape[0] - n_pair_events[0] < n * nbr.shape[1]:
                     return EVENTS_FULL, s, -1, 0.0
@@ -191,9 +213,9 @@ def make_step_kernel(plan):
                 builds[0] += 1
 
             predict_all(GEAR, tr_f, v_f, prm.inv_dt)
+            for j in range(m):
+                force_f[j] = 0.0
             for i in range(n):
-                force[i, 0] = 0.0
-                force[i, 1] = 0.0
                 if BASE and not rolling[i]:  # rolling spheres' spin stacks are slaved
                     for j in range(2 * i, 2 * i + 2):
                         w_f[j] = predict(GEAR, rot_f, j) * prm.inv_dt
@@ -234,6 +256,9 @@ def make_step_kernel(plan):
                     dy = tr[0, i, 1] + image[i] * period - ref_pos[i, 1]
                     if dx * dx + dy * dy > prm.half_skin2:
                         stale[0] = True
+            if step % sample_every == 0:
+                write_sample(tr, image, period, prm.mass, prm.inv_dt, step, prm.dt, samples,
+                             n_samples)
         return DONE, nsteps, -1, 0.0
 
     return run_steps

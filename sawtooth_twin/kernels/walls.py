@@ -112,8 +112,9 @@ def wall_forces(pos, vel, force, walls, items, count, radius, k_n, gamma_m, inv_
                             rx * walls.vert_e2[v, 0] + ry * walls.vert_e2[v, 1] > 0.0):
                         continue
                     dist = math.sqrt(d2)
-                    nx = rx / dist
-                    ny = ry / dist
+                    inv_dist = 1.0 / dist
+                    nx = rx * inv_dist
+                    ny = ry * inv_dist
                 overlap = radius - dist
                 f = hertz_force(overlap, -(vx * nx + vy * ny), k_n, gamma_m, inv_d)
                 fx += f * nx
