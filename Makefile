@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export RERUN_TELEMETRY_ENABLED := false
 
-.PHONY: run test bench venv lock clean
+.PHONY: run simulate test bench bench-lammps venv lock clean
 
 $(STAMP): requirements.lock setup.py setup.cfg package.xml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -17,7 +17,12 @@ $(STAMP): requirements.lock setup.py setup.cfg package.xml
 
 venv: $(STAMP)
 
+# the twin and a shaker commander over ROS 2, recorded under runs/ and converted for rerun
 run: $(STAMP)
+	$(BIN)/sawtooth-twin demo --scene standard --profile step --duration 12
+
+# the engine alone: 20 s of the standard scene, its observables and its speed
+simulate: $(STAMP)
 	$(BIN)/sawtooth-twin simulate --scene standard --duration 20
 
 test: $(STAMP)
@@ -25,6 +30,10 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/engine_speed.py
+
+# Cross-check and speed against LAMMPS (needs `lmp`: apt-get install lammps); about 20 minutes.
+bench-lammps: $(STAMP)
+	$(BIN)/python -m bench.lammps.run --profile
 
 # Re-resolve requirements.txt into requirements.lock: every distribution pip would download.
 # (pip freeze would also list the ROS message packages that the ROS wheels register themselves,

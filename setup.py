@@ -25,7 +25,8 @@ setup(
         *tree("config"),
     ],
     python_requires=">=3.10",
-    install_requires=["numpy", "numba", "scipy", "PyYAML", "tqdm", "threadpoolctl"],
+    install_requires=["numpy", "numba", "scipy", "PyYAML", "tqdm", "threadpoolctl", "mcap",
+                      "mcap-ros2-support", "rerun-sdk", "dask", "distributed"],
     zip_safe=True,
     maintainer="sawtooth_twin developers",
     description="Digital twin of a horizontally shaken granular ratchet",
@@ -33,6 +34,8 @@ setup(
     entry_points={
         "console_scripts": [
             "sawtooth-twin = sawtooth_twin.cli:main",
+            "twin_node = sawtooth_twin.node:main",
+            "shaker_commander = sawtooth_twin.commander:main",
         ],
     },
 )

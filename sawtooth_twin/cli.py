@@ -9,6 +9,7 @@ from dataclasses import replace
 import numpy as np
 from tqdm import tqdm
 
+from . import demo
 from .errors import SceneError, SimulationUnstable
 from .resources import find_scene
 from .scene import Scene
@@ -56,6 +57,113 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_replay(sub) -> None:
+    """The ``replay`` subcommand: a recorded MCAP -> rerun (imports rerun only when run)."""
+
+    def run(args: argparse.Namespace) -> int:
+        from .replay import ReplayError, replay
+
+        try:
+            s = replay(args.mcap, rrd=args.rrd, spawn=args.spawn, velocities=args.velocities,
+                       namespace=args.namespace, radius=args.radius, progress=not args.quiet)
+        except ReplayError as exc:
+            print(f"sawtooth-twin replay: {exc}", file=sys.stderr)
+            return 2
+        print(f"replayed {s.frames} frames, {s.t_start:.6g} s to {s.t_end:.6g} s simulated"
+              f"{f' (namespace {s.namespace})' if s.namespace else ''}"
+              f"{' (recovered: the file has no summary)' if s.recovered else ''}")
+        print(f"entities  {', '.join(s.entities)}")
+        if s.rrd is not None:
+            print(f"written   {s.rrd}")
+        return 0
+
+    rep = sub.add_parser("replay", help="log a recorded MCAP to rerun (.rrd file or viewer)")
+    rep.add_argument("mcap", help="MCAP file recorded by the twin node; a file cut short "
+                                  "(e.g. the recorder was killed) replays its complete "
+                                  "chunks, with a warning")
+    rep.add_argument("--rrd", help="write the rerun recording to this file "
+                                   "(default without --spawn: the MCAP's name with .rrd)")
+    rep.add_argument("--spawn", action="store_true", help="open a rerun viewer and stream to it")
+    rep.add_argument("--velocities", action="store_true", help="add velocity arrows")
+    rep.add_argument("--namespace", help="which twin, when the file holds several")
+    rep.add_argument("--radius", type=float,
+                     help="sphere radius [m] (default: from the recording's metadata)")
+    rep.add_argument("--quiet", action="store_true", help="no progress bar")
+    rep.set_defaults(func=run)
+
+
+def _add_sweep(sub) -> None:
+    """The ``sweep`` subcommand: a grid of scenes on Dask into a resumable CSV (imports Dask
+    only when run)."""
+
+    def run(args: argparse.Namespace) -> int:
+        from .sweep import command
+
+        return command(args)
+
+    swp = sub.add_parser("sweep", help="run a grid of scenes on Dask into one CSV (resumes)")
+    swp.add_argument("spec", help="sweep spec (YAML), or the name of one in config/sweeps")
+    swp.add_argument("--out", help="CSV to write, or to resume (default: <spec name>.csv here)")
+    where = swp.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                       help="run on this existing Dask scheduler's workers")
+    where.add_argument("--workers", type=int,
+                       help="local worker processes (default: one per core)")
+    swp.add_argument("--method", choices=("gear5", "verlet"),
+                     help="override every run's integrator")
+    swp.add_argument("--dt", type=float, help="override every run's time step [s]")
+    swp.add_argument("--quiet", action="store_true", help="no progress bar")
+    swp.set_defaults(func=run)
+
+
+def _add_stability(sub) -> None:
+    """The ``stability`` subcommand: the table of hard cases, each in a guarded process."""
+
+    def run(args: argparse.Namespace) -> int:
+        from .reports.stability import command
+
+        return command(args)
+
+    stb = sub.add_parser("stability", help="run the hard cases and write the stability report")
+    stb.add_argument("--out", default="docs/stability",
+                     help="folder for stability.md and stability.csv (default: docs/stability)")
+    stb.add_argument("--timeout", type=float, default=300.0,
+                     help="wall seconds before a case counts as a hang and is killed (300)")
+    stb.add_argument("--only", nargs="+", metavar="CASE", help="run only these cases")
+    stb.add_argument("--quiet", action="store_true", help="no progress bar")
+    stb.set_defaults(func=run)
+
+
+def _add_node(sub) -> None:
+    """``node`` and ``commander``: the ROS 2 nodes (arguments after them go to ROS, e.g.
+    ``--ros-args -p scene:=standard``); ``verify``: reproduce a recording offline."""
+
+    def node(args: argparse.Namespace) -> int:
+        from .node import main as node_main
+        return node_main([sys.argv[0], *args.ros_args])
+
+    def commander(args: argparse.Namespace) -> int:
+        from .commander import main as commander_main
+        return commander_main([sys.argv[0], *args.ros_args])
+
+    def verify(args: argparse.Namespace) -> int:
+        from .reproduce import reproduce
+        c = reproduce(args.mcap)
+        print(f"{c.frames} frames, {c.commands} commands ({c.rejected} refused again): largest "
+              f"position difference {c.max_difference:.3g} m")
+        return 0 if c.frames and c.max_difference == 0.0 else 1
+
+    for name, func, text in (("node", node, "run the twin node (twin_node)"),
+                             ("commander", commander, "run a shaker_commander node")):
+        p = sub.add_parser(name, help=text, add_help=False)
+        p.add_argument("ros_args", nargs=argparse.REMAINDER)
+        p.set_defaults(func=func)
+    v = sub.add_parser("verify", help="replay a recording through the engine and compare the "
+                                      "poses (exit 0 when identical)")
+    v.add_argument("mcap", help="MCAP file recorded by the twin node")
+    v.set_defaults(func=verify)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sawtooth-twin",
                                      description="Digital twin of a shaken sawtooth channel.")
@@ -70,6 +178,11 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--dt", type=float, help="override the time step [s]")
     sim.add_argument("--quiet", action="store_true", help="no progress bar")
     sim.set_defaults(func=_simulate)
+    _add_replay(sub)
+    _add_sweep(sub)
+    _add_stability(sub)
+    _add_node(sub)
+    demo.add_parser(sub)
     return parser
 
 

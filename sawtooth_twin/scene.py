@@ -17,11 +17,11 @@ import yaml
 from .errors import SceneError
 
 
-class _Loader(yaml.SafeLoader):
+class YamlLoader(yaml.SafeLoader):
     """PyYAML follows YAML 1.1, where ``1.0e4`` and ``1e+4`` are strings; accept YAML 1.2 floats."""
 
 
-_Loader.add_implicit_resolver(
+YamlLoader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
     re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)?
                    |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
@@ -29,6 +29,16 @@ _Loader.add_implicit_resolver(
                    |\.(?:nan|NaN|NAN))$""", re.X),
     list("-+0123456789."),
 )
+
+
+def load_yaml(text: str, *, source: str) -> Any:
+    """Parse YAML text with :class:`YamlLoader`; SceneError naming ``source`` if invalid. An
+    empty document gives {}."""
+    try:
+        data = yaml.load(text, Loader=YamlLoader)
+    except yaml.YAMLError as exc:
+        raise SceneError(f"{source}: not valid YAML: {exc}") from exc
+    return data if data is not None else {}
 
 
 @dataclass(frozen=True)
@@ -141,11 +151,13 @@ class Scene:
             text = path.read_text()
         except OSError as exc:
             raise SceneError(f"cannot read scene file {path}: {exc.strerror}") from exc
-        try:
-            data = yaml.load(text, Loader=_Loader)
-        except yaml.YAMLError as exc:
-            raise SceneError(f"{path}: not valid YAML: {exc}") from exc
-        return cls.from_dict(data if data is not None else {})
+        return cls.from_yaml_text(text, source=str(path))
+
+    @classmethod
+    def from_yaml_text(cls, text: str, *, source: str = "scene") -> "Scene":
+        """A scene from YAML text (as a recording's metadata keeps it); ``source`` names it in
+        errors."""
+        return cls.from_dict(load_yaml(text, source=source))
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "Scene":

@@ -180,10 +180,8 @@ class Simulator:
 
     @property
     def drive(self) -> Drive | None:
-        if self.scene.drive is None:
-            return None
-        return Drive(amplitude=float(self._drive[0]),
-                     frequency=float(self._drive[1] / (2 * math.pi)))
+        """The drive as last set (amplitude [m], frequency [Hz]); None without a drive block."""
+        return self.scene.drive
 
     def drive_phase(self, step: int | None = None) -> float:
         """Drive phase [rad] at ``step`` (default: now); X(t) = -A cos(phase)."""
@@ -203,10 +201,13 @@ class Simulator:
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
                     or not math.isfinite(value) or value < 0:
                 raise SceneError(f"drive.{name} = {value!r} is outside the allowed range [0, inf)")
-        stability.check_scene(self.scene.with_changes(
-            drive=Drive(amplitude=float(amplitude), frequency=float(frequency))))
+        scene = self.scene.with_changes(
+            drive=Drive(amplitude=float(amplitude), frequency=float(frequency)))
+        stability.check_scene(scene)
         phase = math.fmod(self.drive_phase(), 2 * math.pi)
         self._drive[:] = amplitude, 2 * math.pi * frequency, phase, self.step_count
+        self.scene = scene  # the runaway guard scales with the drive
+        self._params = self._make_params(scene)
 
     # ------------------------------------------------------------------ running
     def run(self, seconds: float, *, progress: Callable[[int], None] | None = None) -> None:
@@ -215,7 +216,13 @@ class Simulator:
         of the chunk of at most CHUNK_STEPS steps in which it happened."""
         if not math.isfinite(seconds) or seconds < 0:
             raise SceneError(f"run: seconds = {seconds!r}; allowed: a finite number >= 0")
-        remaining = round(seconds / self.dt)
+        self.run_steps(round(seconds / self.dt), progress=progress)
+
+    def run_steps(self, nsteps: int, *, progress: Callable[[int], None] | None = None) -> None:
+        """Advance by exactly ``nsteps`` steps (see :meth:`run`)."""
+        if isinstance(nsteps, bool) or not isinstance(nsteps, (int, np.integer)) or nsteps < 0:
+            raise SceneError(f"run_steps: nsteps = {nsteps!r}; allowed: an integer >= 0")
+        remaining = int(nsteps)
         while remaining > 0:
             chunk = min(remaining, CHUNK_STEPS)
             self._advance(chunk)

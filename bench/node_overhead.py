@@ -1,0 +1,97 @@
+"""What publishing costs: the twin node at 30 Hz of simulated time against the bare engine.
+
+Usage (from the repository root):
+    .venv/bin/python bench/node_overhead.py [--seconds S] [--repeats K] [--rate HZ]
+
+Three variants advance the same standard scene by the same frames, alternating, K repeats,
+medians of the wall time per simulated second:
+  engine     Simulator.run_steps over the frame's steps, nothing else;
+  node       TwinNode.step_frame(): the frame's arrays, the drift window, and publishing
+             PoseArray, PointCloud2, Float64, /clock (and /diagnostics once a second);
+  node+mcap  the same with the recording on.
+No executor spins: the node thread does exactly the work of a frame. Writes
+docs/benchmarks/node_overhead.{md,json}.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
+
+import rclpy  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+
+from sawtooth_twin.node import TwinNode  # noqa: E402
+
+OUT = ROOT / "docs" / "benchmarks"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run")
+    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--rate", type=float, default=30.0, help="publish rate [Hz]")
+    args = ap.parse_args()
+    rclpy.init()
+    tmp = tempfile.TemporaryDirectory()
+    common = [Parameter("real_time_factor", value=0.0), Parameter("publish_rate", value=args.rate)]
+    nodes = {"node": TwinNode("bench_plain", parameter_overrides=common),
+             "node+mcap": TwinNode("bench_rec", parameter_overrides=common + [
+                 Parameter("record", value=f"{tmp.name}/bench.mcap")])}
+    engine = TwinNode("bench_engine", parameter_overrides=common).twin  # same state, no node
+    frames = round(args.seconds * args.rate)
+
+    def run_engine() -> None:
+        for _ in range(frames):
+            engine.sim.run_steps(engine.next_frame_step() - engine.sim.step_count)
+            engine._frame += 1
+
+    def run_node(node: TwinNode):
+        def run() -> None:
+            for _ in range(frames):
+                node.step_frame()
+        return run
+
+    variants = {"engine": run_engine, **{k: run_node(n) for k, n in nodes.items()}}
+    for run in variants.values():
+        run()  # warm up: leave the lattice start
+    times = {k: [] for k in variants}
+    for r in range(args.repeats):
+        for name, run in variants.items():
+            t0 = time.perf_counter()
+            run()
+            times[name].append((time.perf_counter() - t0) / args.seconds)
+        print(f"repeat {r + 1}/{args.repeats}: " + ", ".join(
+            f"{k} {v[-1]:.3f} s/s" for k, v in times.items()), flush=True)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    rows = [{"variant": k, "wall_per_simulated_s": v, "real_time_factor": 1 / v,
+             "overhead_vs_engine": v / med["engine"] - 1} for k, v in med.items()]
+    lines = [f"Publishing at {args.rate:g} Hz of simulated time, standard scene (126 spheres, "
+             f"gear5), medians of {args.repeats} alternating runs of {args.seconds:g} s "
+             f"(`{' '.join(['.venv/bin/python', 'bench/node_overhead.py', *sys.argv[1:]])}`):",
+             "", "| variant | wall s per simulated s | x real time | cost over the engine |",
+             "|---|---|---|---|"]
+    lines += [f"| {r['variant']} | {r['wall_per_simulated_s']:.3f} | "
+              f"{r['real_time_factor']:.2f} | {100 * r['overhead_vs_engine']:+.1f} % |"
+              for r in rows]
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / "node_overhead.md").write_text("\n".join(lines) + "\n")
+    (OUT / "node_overhead.json").write_text(json.dumps(rows, indent=1))
+    print("\n".join(lines))
+    for n in nodes.values():
+        n.destroy_node()
+    rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,4 @@
+# The paper's standard drive, held (see sawtooth_twin/profiles.py for the schema).
+type: constant
+amplitude: 0.0075
+frequency: 5.0

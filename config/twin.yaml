@@ -1,0 +1,13 @@
+# Parameters of the twin node (twin_node --ros-args --params-file config/twin.yaml).
+# Ranges and descriptions: sawtooth_twin/node.py (PARAMETERS), also `ros2 param describe`.
+/**:
+  ros__parameters:
+    scene: standard            # a file, or the name of one in config/scenes (read only)
+    publish_rate: 30.0         # frames per simulated second [Hz]
+    real_time_factor: 1.0      # 1: paced to the wall clock; 0: as fast as it can
+    record: ""                 # MCAP file to record to; empty: none (read only)
+    overwrite: false           # replace an existing recording (read only)
+    duration: 0.0              # simulated seconds, then close the recording and exit 0; 0: unbounded
+    amplitude: 0.0075          # initial drive amplitude [m]
+    frequency: 5.0             # initial drive frequency [Hz]
+    drift_window: 5.0          # seconds averaged by drift_speed [s]

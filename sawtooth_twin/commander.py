@@ -1,0 +1,86 @@
+"""``shaker_commander``: publishes a drive profile on ``shaker/amplitude`` and
+``shaker/frequency`` (std_msgs/Float64, reliable), an example of the nodes the twin serves.
+
+Parameters: ``profile`` (a file, or the name of one in config/commands; schema in
+``profiles.py``), ``exit_when_done`` (leave once the last command is out), and ROS's own
+``use_sim_time``: with it the profile's times are simulated seconds on the twin's /clock.
+Commands wait until the shaker topics have a subscriber, so none is lost at start-up.
+"""
+from __future__ import annotations
+
+import sys
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.task import Future
+from std_msgs.msg import Float64
+
+from . import qos
+from .errors import SceneError
+from .profiles import load_profile
+from .resources import find_profile
+
+CHECK_PERIOD = 0.005  # [s on the node's clock] between looks at the schedule
+
+
+class ShakerCommander(Node):
+    """Publishes the commands of a profile when their time comes; ``finished`` completes after
+    the last one."""
+
+    def __init__(self, node_name: str = "shaker_commander", **kwargs) -> None:
+        super().__init__(node_name, **kwargs)
+        self.declare_parameter("profile", "step", ParameterDescriptor(
+            description="drive profile file, or the name of one in config/commands",
+            read_only=True))
+        self.declare_parameter("exit_when_done", False, ParameterDescriptor(
+            description="leave once the last command is published", read_only=True))
+        path = find_profile(self.get_parameter("profile").value)
+        self.commands = load_profile(path)
+        self.exit_when_done = self.get_parameter("exit_when_done").value
+        self.sent = 0
+        self.finished = Future()
+        self.pubs = {name: self.create_publisher(Float64, f"shaker/{name}", qos.COMMAND)
+                     for name in ("amplitude", "frequency")}
+        self._timer = self.create_timer(CHECK_PERIOD, self._tick)
+        self.get_logger().info(f"profile {path}: {len(self.commands)} commands up to "
+                               f"t = {self.commands[-1].time:g} s")
+
+    def _tick(self) -> None:
+        if any(p.get_subscription_count() == 0 for p in self.pubs.values()):
+            return  # nobody listens yet: a reliable but volatile topic would drop it
+        now = self.get_clock().now().nanoseconds * 1e-9
+        while self.sent < len(self.commands) and self.commands[self.sent].time <= now:
+            c = self.commands[self.sent]
+            self.pubs[c.name].publish(Float64(data=c.value))
+            self.get_logger().info(f"t = {now:.4f} s: {c.name} {c.value:g}")
+            self.sent += 1
+        if self.sent == len(self.commands) and not self.finished.done():
+            self.finished.set_result(True)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``shaker_commander`` (Jazzy's main() shape)."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = ShakerCommander()
+        if node.exit_when_done:
+            rclpy.spin_until_future_complete(node, node.finished)
+        else:
+            rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except SceneError as exc:
+        print(f"shaker_commander: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,105 @@
+"""``sawtooth-twin demo`` (what ``make run`` runs): the twin and a shaker commander as two ROS 2
+processes, a recording under ``runs/``, its rerun conversion, and the drift speed it shows.
+
+The two nodes talk over a real DDS graph on this machine only (a random domain unless
+ROS_DOMAIN_ID is set). The twin runs as fast as it can (real_time_factor 0) and the commander
+follows its /clock, so the profile's times are simulated seconds.
+"""
+from __future__ import annotations
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .profiles import load_profile
+from .resources import find_profile
+
+
+def _ros_env() -> dict[str, str]:
+    env = dict(os.environ)
+    env.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env.setdefault("RERUN_TELEMETRY_ENABLED", "false")
+    return env
+
+
+def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, str, float]]]:
+    """From a recording: drift_speed times [s] and values [m/s], and the commands received
+    (time [s], name, value)."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    times, values, commands = [], [], []
+    with open(mcap, "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        for _, channel, message, msg in reader.iter_decoded_messages(
+                topics=None, log_time_order=True):
+            if channel.topic.endswith("/drift_speed"):
+                times.append(message.log_time * 1e-9)
+                values.append(msg.data)
+            elif channel.topic.endswith(("/shaker/amplitude", "/shaker/frequency")):
+                commands.append((message.log_time * 1e-9, channel.topic.rsplit("/", 1)[-1],
+                                 msg.data))
+    return np.array(times), np.array(values), commands
+
+
+def run_demo(*, scene: str, profile: str, duration: float, out: Path) -> int:
+    out.mkdir(parents=True, exist_ok=True)
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    mcap = out / f"twin-{stamp}.mcap"
+    env = _ros_env()
+    py = sys.executable
+    load_profile(find_profile(profile))  # a bad profile fails here, before anything starts
+    twin = subprocess.Popen(
+        [py, "-m", "sawtooth_twin.node", "--ros-args", "-p", f"scene:={scene}",
+         "-p", f"duration:={duration}", "-p", f"record:={mcap}", "-p", "real_time_factor:=0.0"],
+        env=env)
+    commander = subprocess.Popen(
+        [py, "-m", "sawtooth_twin.commander", "--ros-args", "-p", f"profile:={profile}",
+         "-p", "use_sim_time:=true"], env=env)
+    try:
+        status = twin.wait()
+    finally:
+        commander.send_signal(signal.SIGINT)
+        try:
+            commander.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            commander.kill()
+    if status != 0:
+        print(f"sawtooth-twin demo: the twin exited with status {status}", file=sys.stderr)
+        return status
+
+    from .replay import replay
+    rrd = mcap.with_suffix(".rrd")
+    replay(mcap, rrd=rrd, progress=False)
+    times, drift, commands = drift_series(mcap)
+    print(f"\nrecording  {mcap}\nrerun      {rrd}   (view: rerun {rrd})")
+    print(f"domain     ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, commands received: "
+          + ", ".join(f"{name} {value:g} at {t:.3f} s" for t, name, value in commands))
+    # the drift just before each change of drive, and at the end
+    ends = sorted({t for t, _, _ in commands if t > 0} | {times[-1]}) if len(times) else []
+    for t_end in ends:
+        k = np.searchsorted(times, t_end, side="right") - 1
+        if k >= 0:
+            print(f"drift      {drift[k] * 1e3:8.3f} mm/s at t = {times[k]:.2f} s "
+                  f"(mean v_y over the preceding drift window; negative: towards -y)")
+    return 0
+
+
+def add_parser(sub) -> None:
+    """Register ``sawtooth-twin demo``."""
+    p = sub.add_parser("demo", help="twin + shaker commander over ROS 2, recorded and "
+                                    "converted for rerun (make run)")
+    p.add_argument("--scene", default="standard", help="scene (default: standard)")
+    p.add_argument("--profile", default="step", help="drive profile in config/commands "
+                                                      "(default: step)")
+    p.add_argument("--duration", type=float, default=12.0, help="simulated seconds (12)")
+    p.add_argument("--out", type=Path, default=Path("runs"), help="folder (default: runs/)")
+    p.set_defaults(func=lambda a: run_demo(scene=a.scene, profile=a.profile,
+                                           duration=a.duration, out=a.out))
+

@@ -1,0 +1,378 @@
+"""The twin node: an rclpy Node around :class:`~sawtooth_twin.twin.Twin`; no physics here.
+
+Subscribes ``shaker/amplitude`` [m] and ``shaker/frequency`` [Hz] (std_msgs/Float64, reliable);
+publishes ``particles`` (PoseArray) and ``particles/cloud`` (PointCloud2) with sensor-data QoS,
+``drift_speed`` (Float64 [m/s]), ``channel/markers`` (MarkerArray, transient local), ``/clock``
+and ``/diagnostics``; serves ``~/reset`` (std_srvs/Trigger) and ``~/pause`` (std_srvs/SetBool).
+Every message is stamped with the twin's simulated clock. Relative names, so a namespace works.
+With ``record`` set, every message it publishes and every command it receives goes to an MCAP
+file in rosbag2's conventions (``recording.py``), log time = simulated time.
+
+Run: ``twin_node --ros-args --params-file config/twin.yaml`` or ``sawtooth-twin node``.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseArray
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool, Trigger
+from visualization_msgs.msg import MarkerArray
+
+import msg_adapters as ma
+
+from . import __version__, qos
+from .errors import SceneError, SimulationUnstable
+from .recording import McapRecorder
+from .resources import find_scene
+from .scene import Scene
+from .twin import (COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, Frame, Twin,
+                   checked_value, with_drive)
+
+FRAME_ID = "channel"
+DIAGNOSTICS_PERIOD = 1.0  # [s of simulated time] between routine diagnostics
+MAX_TICK = 0.05  # [s wall] a tick stops stepping after this, so services stay responsive
+
+
+@dataclass(frozen=True)
+class Param:
+    """A declared parameter: default, description, range (numbers), read-only (structural)."""
+    default: object
+    description: str
+    lo: float | None = None
+    hi: float | None = None
+    read_only: bool = False
+
+    def descriptor(self, name: str) -> ParameterDescriptor:
+        d = ParameterDescriptor(name=name, description=self.description,
+                                read_only=self.read_only)
+        if self.lo is not None:
+            d.floating_point_range = [FloatingPointRange(from_value=self.lo, to_value=self.hi,
+                                                         step=0.0)]
+        return d
+
+
+PARAMETERS = {
+    "scene": Param("standard", "scene file, or the name of one in config/scenes",
+                   read_only=True),
+    "publish_rate": Param(30.0, "frames per second of simulated time [Hz]", *RATE_RANGE),
+    "real_time_factor": Param(1.0, "simulated seconds per wall second; 0: as fast as it can",
+                              0.0, 100.0),
+    "record": Param("", "MCAP file to record to; empty: no recording", read_only=True),
+    "overwrite": Param(False, "replace an existing recording file", read_only=True),
+    "duration": Param(0.0, "simulated seconds after which the node closes the recording and "
+                      "exits with status 0; 0: unbounded", 0.0, 1.0e9),
+    "amplitude": Param(0.0075, "drive amplitude [m] (initial; also settable at run time)",
+                       *COMMAND_RANGES["amplitude"]),
+    "frequency": Param(5.0, "drive frequency [Hz] (initial; also settable at run time)",
+                       *COMMAND_RANGES["frequency"]),
+    "drift_window": Param(5.0, "simulated seconds over which drift_speed is averaged [s]",
+                          *WINDOW_RANGE),
+}
+
+
+class TwinNode(Node):
+    """The digital twin (see the module docstring). ``finished`` completes when ``duration``
+    is reached; the caller then destroys the node (which closes the recording)."""
+
+    def __init__(self, node_name: str = "sawtooth_twin", **kwargs) -> None:
+        super().__init__(node_name, **kwargs)
+        for name, p in PARAMETERS.items():
+            self.declare_parameter(name, p.default, p.descriptor(name))
+        get = lambda name: self.get_parameter(name).value  # noqa: E731
+        scene_path = find_scene(get("scene"))
+        self._scene_text = scene_path.read_text()
+        scene = with_drive(Scene.from_yaml_text(self._scene_text, source=str(scene_path)),
+                           get("amplitude"), get("frequency"))
+        self.twin = Twin(scene, publish_rate=get("publish_rate"),
+                         drift_window=get("drift_window"))
+        self.real_time_factor = get("real_time_factor")
+        self.duration = get("duration")
+        self.finished = Future()
+        self.paused = False
+        self.rejections = 0
+        self._last_problem = ""
+        self._radius = scene.particles.radius
+        n = scene.particles.count
+        self._ids = list(range(n))
+        self._tracers = self.twin.sim.tracers.copy()
+
+        self.pub_poses = self.create_publisher(PoseArray, "particles", qos.STREAM)
+        self.pub_cloud = self.create_publisher(PointCloud2, "particles/cloud",
+                                               qos.STREAM)
+        self.pub_drift = self.create_publisher(Float64, "drift_speed", qos.STATUS)
+        self.pub_markers = self.create_publisher(MarkerArray, "channel/markers", qos.LATCHED)
+        self.pub_clock = self.create_publisher(ClockMsg, "/clock", qos.CLOCK)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", qos.STATUS)
+        self.sub_amplitude = self.create_subscription(
+            Float64, "shaker/amplitude", lambda m: self._on_command("amplitude", m), qos.COMMAND)
+        self.sub_frequency = self.create_subscription(
+            Float64, "shaker/frequency", lambda m: self._on_command("frequency", m), qos.COMMAND)
+        self.srv_reset = self.create_service(Trigger, "~/reset", self._on_reset)
+        self.srv_pause = self.create_service(SetBool, "~/pause", self._on_pause)
+        self.add_on_set_parameters_callback(self._on_parameters)
+
+        self.recorder = self._open_recording(get("record"), get("overwrite"), scene_path)
+        self._publish_markers()
+        self._wall0 = time.monotonic()
+        self._sim0 = self.twin.time
+        self._rtf_mark = (self._wall0, self._sim0)
+        self.measured_rtf = math.nan
+        self._next_diagnostics = 0.0
+        # The stepping timer runs on the steady clock: the twin makes simulated time itself.
+        self._timer = self.create_timer(self._tick_period(), self._tick,
+                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(
+            f"twin of {scene_path} ({n} spheres, {scene.integrator.method} dt = "
+            f"{scene.integrator.dt:g} s) at {self.twin.publish_rate:g} Hz, real-time factor "
+            f"{self.real_time_factor:g}" + (f", recording to {self.recorder.path}"
+                                            if self.recorder else ""))
+
+    # ------------------------------------------------------------------ recording
+    def _open_recording(self, record: str, overwrite: bool, scene_path: Path):
+        if not record:
+            return None
+        meta = {"scene_yaml": self._scene_text, "scene_path": str(scene_path),
+                "radius": repr(self._radius), "frame_id": FRAME_ID, "version": __version__,
+                "amplitude": repr(self.twin.sim.drive.amplitude),
+                "frequency": repr(self.twin.sim.drive.frequency),
+                "publish_rate": repr(self.twin.publish_rate), "namespace": self.get_namespace()}
+        rec = McapRecorder(record, overwrite=overwrite, metadata={"sawtooth_twin": meta})
+        for pub in (self.pub_poses, self.pub_cloud, self.pub_drift, self.pub_markers,
+                    self.pub_clock, self.pub_diag):
+            rec.add_topic(pub.topic_name, pub.msg_type, pub.qos_profile)
+        for sub in (self.sub_amplitude, self.sub_frequency):
+            rec.add_topic(sub.topic_name, Float64, sub.qos_profile)
+        return rec
+
+    def _record(self, topic: str, msg, stamp_ns: int) -> None:
+        if self.recorder is not None and not self.recorder.closed:
+            if isinstance(msg, bytes):
+                self.recorder.write_serialized(topic, msg, log_time_ns=stamp_ns)
+            else:
+                self.recorder.write(topic, msg, log_time_ns=stamp_ns)
+
+    def _publish(self, pub, msg, stamp_ns: int) -> None:
+        pub.publish(msg)
+        self._record(pub.topic_name, msg, stamp_ns)
+
+    def close_recording(self) -> None:
+        if self.recorder is not None and not self.recorder.closed:
+            self.recorder.close()
+            self.get_logger().info(f"recording closed: {self.recorder.path} "
+                                   f"({self.recorder.message_count} messages)")
+
+    def destroy_node(self) -> None:
+        self.close_recording()
+        super().destroy_node()
+
+    # ------------------------------------------------------------------ publishing
+    def _publish_markers(self) -> None:
+        geom = self.twin.sim.geometry
+        if geom is None:
+            return
+        walls = list(geom.polylines)
+        half = max(float(abs(p[:, 0]).max()) for p in walls)
+        cells = [[(-half, k * geom.cell_length), (half, k * geom.cell_length)]
+                 for k in range(geom.cells)]
+        msg = ma.channel_markers(walls, cells, stamp_ns=self.twin.time_ns, frame_id=FRAME_ID,
+                                 z=0.0, line_width=0.001)
+        self._publish(self.pub_markers, msg, self.twin.time_ns)
+
+    def _publish_frame(self, f: Frame) -> None:
+        ns = f.stamp_ns
+        self._publish(self.pub_clock, ma.clock_msg(ns), ns)
+        self._publish(self.pub_poses, ma.pose_array_cdr(
+            f.positions, f.rotation_vectors, stamp_ns=ns, frame_id=FRAME_ID, z=self._radius), ns)
+        self._publish(self.pub_cloud, ma.particle_cloud(
+            f.positions, f.velocities, self._ids, self._tracers, z=self._radius, stamp_ns=ns,
+            frame_id=FRAME_ID), ns)
+        if math.isfinite(f.drift):
+            self._publish(self.pub_drift, Float64(data=f.drift), ns)
+
+    def _publish_diagnostics(self, level: str, message: str) -> None:
+        sim = self.twin.sim
+        drive = sim.drive
+        values = {"simulated_time_s": self.twin.time, "real_time_factor": self.measured_rtf,
+                  "target_real_time_factor": self.real_time_factor,
+                  "kinetic_energy_J": sim.kinetic_energy(), "spheres": sim.scene.particles.count,
+                  "amplitude_m": drive.amplitude, "frequency_hz": drive.frequency,
+                  "rejected_inputs": self.rejections, "last_rejection": self._last_problem,
+                  "paused": str(self.paused), "resets": self.twin.resets,
+                  "stability": self.twin.unstable or "ok"}
+        ns = self.twin.time_ns
+        msg = ma.diagnostic_array([ma.Status(name=f"{self.get_name()}: engine", level=level,
+                                             message=message, hardware_id="sawtooth_twin",
+                                             values=values)], stamp_ns=ns)
+        self._publish(self.pub_diag, msg, ns)
+
+    def _routine_diagnostics(self) -> None:
+        if self.twin.unstable is not None:
+            self._publish_diagnostics("ERROR", f"simulation unstable: {self.twin.unstable}")
+        elif self.real_time_factor > 0 and self.measured_rtf < 0.9 * self.real_time_factor:
+            self._publish_diagnostics("WARN", f"running at {self.measured_rtf:.2f} x real "
+                                              f"time, below the {self.real_time_factor:g} asked")
+        else:
+            self._publish_diagnostics("OK", "paused" if self.paused else "running")
+
+    # ------------------------------------------------------------------ stepping
+    def _tick_period(self) -> float:
+        if self.real_time_factor <= 0:
+            return 0.0
+        return 1.0 / (self.twin.publish_rate * self.real_time_factor)
+
+    def _repace(self) -> None:
+        """Start pacing afresh from now (after a pause, a reset or a change of pace)."""
+        self._wall0 = time.monotonic()
+        self._sim0 = self.twin.time
+
+    def _tick(self) -> None:
+        if self.paused or self.twin.unstable is not None or self.finished.done():
+            return
+        if self.real_time_factor <= 0:
+            self.step_frame()  # one frame a tick: the executor serves the others in between
+            return
+        start = time.monotonic()
+        while self.twin.next_frame_time <= \
+                self._sim0 + self.real_time_factor * (time.monotonic() - self._wall0):
+            if not self.step_frame() or time.monotonic() - start > MAX_TICK:
+                return  # stopped, or catching up: let the executor serve the others
+
+    def step_frame(self) -> bool:
+        """Advance one frame and publish it; False when the twin stopped (unstable or done)."""
+        try:
+            frame = self.twin.advance_frame()
+        except SimulationUnstable as exc:
+            self.get_logger().error(f"t = {self.twin.time:.6f} s: simulation unstable: {exc}; "
+                                    f"poses stop until ~/reset")
+            self._publish_diagnostics("ERROR", f"simulation unstable: {exc}")
+            self.close_recording()
+            return False
+        self._publish_frame(frame)
+        now = time.monotonic()
+        if now - self._rtf_mark[0] >= 1.0:
+            self.measured_rtf = (self.twin.time - self._rtf_mark[1]) / (now - self._rtf_mark[0])
+            self._rtf_mark = (now, self.twin.time)
+        if self.twin.time >= self._next_diagnostics:
+            self._next_diagnostics = self.twin.time + DIAGNOSTICS_PERIOD
+            self._routine_diagnostics()
+        if 0 < self.duration <= self.twin.time + 0.5 * self.twin.sim.dt:
+            self.get_logger().info(f"duration {self.duration:g} s reached")
+            self.close_recording()
+            self.finished.set_result(True)
+            return False
+        return True
+
+    # ------------------------------------------------------------------ inputs
+    def _reject(self, what: str, exc: Exception) -> None:
+        self.rejections += 1
+        self._last_problem = f"{what}: {exc}"
+        self.get_logger().warning(f"t = {self.twin.time:.6f} s: rejected {what}: {exc}")
+        self._publish_diagnostics("WARN", f"rejected {what}: {exc}")
+
+    def _on_command(self, name: str, msg: Float64) -> None:
+        ns = self.twin.time_ns
+        topic = (self.sub_amplitude if name == "amplitude" else self.sub_frequency).topic_name
+        self._record(topic, msg, ns)  # every command received, as a bag would hold it
+        try:
+            drive = self.twin.command(name, msg.data)
+        except CommandRejected as exc:
+            self._reject(f"{name} command", exc)
+            return
+        self.get_logger().info(f"t = {ns * 1e-9:.6f} s: {name} command {msg.data:g} applied; "
+                               f"drive {drive.amplitude:g} m at {drive.frequency:g} Hz")
+
+    def _on_parameters(self, params: list[Parameter]) -> SetParametersResult:
+        """Validate and apply run-time parameter updates; a refusal changes nothing. A change
+        of amplitude or frequency is recorded as a command on its shaker topic, so that the
+        recording holds the whole drive schedule."""
+        changes = {p.name: p.value for p in params}
+        try:
+            for name, value in changes.items():
+                p = PARAMETERS[name]
+                if p.lo is not None:
+                    checked_value(name, value, p.lo, p.hi)
+            if "amplitude" in changes or "frequency" in changes:
+                drive = self.twin.sim.drive
+                self.twin.set_drive(changes.get("amplitude", drive.amplitude),
+                                    changes.get("frequency", drive.frequency))
+        except CommandRejected as exc:
+            self._reject("parameter update", exc)
+            return SetParametersResult(successful=False, reason=str(exc))
+        for name, sub in (("amplitude", self.sub_amplitude), ("frequency", self.sub_frequency)):
+            if name in changes:
+                self._record(sub.topic_name, Float64(data=float(changes[name])),
+                             self.twin.time_ns)
+        if "publish_rate" in changes:
+            self.twin.set_publish_rate(changes["publish_rate"])
+        if "drift_window" in changes:
+            self.twin.set_drift_window(changes["drift_window"])
+        if "duration" in changes:
+            self.duration = float(changes["duration"])
+        if "publish_rate" in changes or "real_time_factor" in changes:
+            self.real_time_factor = float(changes.get("real_time_factor",
+                                                      self.real_time_factor))
+            self._timer.timer_period_ns = round(self._tick_period() * 1e9)
+            self._repace()
+        return SetParametersResult(successful=True)
+
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response):
+        was = self.twin.unstable
+        self.twin.reset()
+        self._repace()
+        self._publish_markers()
+        response.success = True
+        response.message = (f"reset at t = {self.twin.time:.6f} s"
+                            + (f" after: {was}" if was else "")
+                            + ("; the recording was closed by the failure and stays closed"
+                               if was and self.recorder is not None else ""))
+        self.get_logger().info(response.message)
+        self._publish_diagnostics("OK", response.message)
+        return response
+
+    def _on_pause(self, request: SetBool.Request, response: SetBool.Response):
+        self.paused = bool(request.data)
+        if not self.paused:
+            self._repace()
+        response.success = True
+        response.message = f"{'paused' if self.paused else 'running'} at t = {self.twin.time:.6f} s"
+        self.get_logger().info(response.message)
+        return response
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``twin_node``: Jazzy's main() shape; exit status 0 when ``duration`` is
+    reached or on Ctrl-C, 2 when the scene or the recording cannot start."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = TwinNode()
+        rclpy.spin_until_future_complete(node, node.finished)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (SceneError, SimulationUnstable, FileExistsError, FileNotFoundError) as exc:
+        print(f"twin_node: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,174 @@
+"""The twin's logic without ROS: frames of simulated time, drive commands, drift window, reset.
+
+The node (``node.py``) only converts what this class returns into messages and back; every rule
+about time, commands and failure lives here, so it is tested without a ROS graph and an offline
+replay (``reproduce.py``) follows exactly the same rules.
+
+Time: the twin's clock is an integer number of nanoseconds, ``epoch_ns`` (the clock at the last
+reset) plus the simulator's steps times dt, so stamps are exact and never go back, not even
+across a reset. Frames end on whole steps: frame k after a change of rate ends at step
+``origin + round(k / (rate dt))``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import SceneError, SimulationUnstable
+from .scene import Drive, Scene
+from .simulator import Simulator
+
+# Limits of what a command may ask for, as in the node's parameter ranges. Within them the
+# engine's own check (can dt resolve the impacts?) has the last word.
+COMMAND_RANGES = {"amplitude": (0.0, 0.1), "frequency": (0.0, 100.0)}  # [m], [Hz]
+RATE_RANGE = (0.1, 1000.0)  # publish_rate [Hz of simulated time]
+WINDOW_RANGE = (0.01, 1000.0)  # drift_window [s]
+
+
+class CommandRejected(SceneError):
+    """A drive command or parameter value that the twin refuses (the drive stays as it was)."""
+
+
+def checked_value(name: str, value: object, lo: float, hi: float) -> float:
+    """``value`` as a float if it is a finite number in [lo, hi]; else CommandRejected naming
+    ``name`` and the allowed range."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise CommandRejected(f"{name} = {value!r} is not a number; allowed: [{lo:g}, {hi:g}]")
+    v = float(value)
+    if not math.isfinite(v) or not lo <= v <= hi:
+        raise CommandRejected(f"{name} = {v!r} is outside the allowed range [{lo:g}, {hi:g}]")
+    return v
+
+
+@dataclass(frozen=True)
+class Frame:
+    """What the twin publishes at the end of a frame.
+
+    stamp_ns: twin clock [ns]; positions (n, 2) [m] wrapped into the channel; velocities (n, 2)
+    [m/s]; rotation_vectors (n, 2) [rad] (integrated spin); drift: mean v_y [m/s] over the drift
+    window (NaN until two samples exist); kinetic_energy [J]."""
+    stamp_ns: int
+    positions: np.ndarray
+    velocities: np.ndarray
+    rotation_vectors: np.ndarray
+    drift: float
+    kinetic_energy: float
+
+
+def with_drive(scene: Scene, amplitude: float, frequency: float) -> Scene:
+    """The scene driven at ``amplitude`` [m] and ``frequency`` [Hz]: the twin always has a drive
+    term, since commands may switch it on."""
+    return scene.with_changes(drive=Drive(amplitude=amplitude, frequency=frequency))
+
+
+class Twin:
+    """A Simulator advanced in frames, with validated drive commands.
+
+    ``scene`` must have a drive block (see :func:`with_drive`). ``publish_rate`` [Hz of
+    simulated time], ``drift_window`` [s].
+    """
+
+    def __init__(self, scene: Scene, *, publish_rate: float, drift_window: float) -> None:
+        if scene.drive is None:
+            raise SceneError("the twin needs a scene with a drive block (see twin.with_drive)")
+        self.scene = scene
+        self.sim = Simulator(scene, sample_interval=min(0.01, 1.0 / publish_rate))
+        self.dt_ns = round(scene.integrator.dt * 1e9)
+        if abs(self.dt_ns - scene.integrator.dt * 1e9) > 1e-6 * self.dt_ns:
+            raise SceneError(f"integrator.dt = {scene.integrator.dt!r} s is not a whole number "
+                             f"of nanoseconds; the twin's stamps need one")
+        self.epoch_ns = 0
+        self.unstable: str | None = None  # the engine's message once it has failed
+        self.resets = 0
+        self.publish_rate = checked_value("publish_rate", publish_rate, *RATE_RANGE)
+        self.drift_window = checked_value("drift_window", drift_window, *WINDOW_RANGE)
+        self._origin_step = 0
+        self._frame = 0
+
+    # ------------------------------------------------------------------ clock
+    @property
+    def time_ns(self) -> int:
+        """The twin clock [ns]."""
+        return self.epoch_ns + self.sim.step_count * self.dt_ns
+
+    @property
+    def time(self) -> float:
+        """The twin clock [s]."""
+        return self.time_ns * 1e-9
+
+    def next_frame_step(self) -> int:
+        """The simulator step at which the next frame ends."""
+        return self._origin_step + round((self._frame + 1) / (self.publish_rate * self.sim.dt))
+
+    # ------------------------------------------------------------------ settings
+    def set_publish_rate(self, rate: float) -> None:
+        """Change the frame rate [Hz of simulated time] from the current step on."""
+        self.publish_rate = checked_value("publish_rate", rate, *RATE_RANGE)
+        self._origin_step = self.sim.step_count
+        self._frame = 0
+
+    def set_drift_window(self, seconds: float) -> None:
+        self.drift_window = checked_value("drift_window", seconds, *WINDOW_RANGE)
+
+    def command(self, name: str, value: object) -> Drive:
+        """Apply a drive command ('amplitude' [m] or 'frequency' [Hz]) from the next step on;
+        returns the new drive. CommandRejected (nothing changed): see :meth:`set_drive`."""
+        if name not in COMMAND_RANGES:
+            raise CommandRejected(f"unknown command {name!r}; allowed: "
+                                  f"{', '.join(COMMAND_RANGES)}")
+        drive = self.sim.drive
+        new = {"amplitude": drive.amplitude, "frequency": drive.frequency, name: value}
+        return self.set_drive(new["amplitude"], new["frequency"])
+
+    def set_drive(self, amplitude: object, frequency: object) -> Drive:
+        """Set both drive values at once from the next step on. CommandRejected (nothing
+        changed) when a value is not a finite number in COMMAND_RANGES or the engine cannot
+        resolve the impacts the drive would cause."""
+        a = checked_value("amplitude", amplitude, *COMMAND_RANGES["amplitude"])
+        f = checked_value("frequency", frequency, *COMMAND_RANGES["frequency"])
+        try:
+            self.sim.set_drive(a, f)
+        except (SceneError, SimulationUnstable) as exc:
+            raise CommandRejected(f"amplitude {a:g} m at {f:g} Hz: {exc}") from exc
+        return self.sim.drive
+
+    @property
+    def next_frame_time(self) -> float:
+        """The twin clock [s] at the end of the next frame."""
+        return (self.epoch_ns + self.next_frame_step() * self.dt_ns) * 1e-9
+
+    # ------------------------------------------------------------------ running
+    def advance_frame(self) -> Frame:
+        """Run to the end of the next frame and return it. SimulationUnstable marks the twin
+        unstable (the simulator keeps its last good state) until :meth:`reset`."""
+        if self.unstable is not None:
+            raise SimulationUnstable(f"the twin is stopped: {self.unstable}; reset it")
+        try:
+            self.sim.run_steps(self.next_frame_step() - self.sim.step_count)
+        except SimulationUnstable as exc:
+            self.unstable = str(exc)
+            raise
+        self._frame += 1
+        return self.frame()
+
+    def frame(self) -> Frame:
+        """The current state as a Frame."""
+        sim = self.sim
+        drift = sim.drift_velocity(since=sim.time - self.drift_window, blocks=1).mean
+        return Frame(stamp_ns=self.time_ns, positions=sim.positions, velocities=sim.velocities,
+                     rotation_vectors=sim.spin_angles, drift=drift,
+                     kinetic_energy=sim.kinetic_energy())
+
+    def reset(self) -> None:
+        """Start again from the scene's initial state with the current drive; the clock goes
+        on from where it is."""
+        drive = self.sim.drive
+        self.epoch_ns = self.time_ns
+        self.sim = Simulator(with_drive(self.scene, drive.amplitude, drive.frequency),
+                             sample_interval=self.sim.sample_steps * self.sim.dt)
+        self.unstable = None
+        self.resets += 1
+        self._origin_step = 0
+        self._frame = 0

@@ -1,0 +1,283 @@
+"""The twin node on a real ROS 2 graph: in this process (one executor, the twin and a probe
+node), and across processes (twin_node and shaker_commander as programs)."""
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseArray
+from mcap.reader import make_reader
+from mcap.exceptions import EndOfFile
+from mcap.records import Message
+from mcap.stream_reader import StreamReader
+from mcap_ros2.decoder import DecoderFactory
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool, Trigger
+from visualization_msgs.msg import MarkerArray
+
+import msg_adapters as ma
+from sawtooth_twin import qos
+from sawtooth_twin.node import TwinNode
+from sawtooth_twin.reproduce import reproduce
+
+from conftest import ROOT
+
+
+@pytest.fixture(scope="module")
+def context():
+    ctx = Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.try_shutdown(context=ctx)
+
+
+class Probe(Node):
+    """What another node of the lab would do: command the shaker, listen to the twin."""
+
+    def __init__(self, ns: str, context: Context) -> None:
+        super().__init__(f"probe_{ns.strip('/')}", context=context)
+        self.poses: list[PoseArray] = []
+        self.clouds: list[PointCloud2] = []
+        self.drift: list[float] = []
+        self.diagnostics: list[DiagnosticArray] = []
+        self.markers: list[MarkerArray] = []
+        sub = self.create_subscription
+        sub(PoseArray, f"{ns}/particles", self.poses.append, qos.STREAM)
+        sub(PointCloud2, f"{ns}/particles/cloud", self.clouds.append, qos.STREAM)
+        sub(Float64, f"{ns}/drift_speed", lambda m: self.drift.append(m.data), qos.STATUS)
+        sub(DiagnosticArray, "/diagnostics", self.diagnostics.append, qos.STATUS)
+        sub(MarkerArray, f"{ns}/channel/markers", self.markers.append, qos.LATCHED)
+        self.amplitude = self.create_publisher(Float64, f"{ns}/shaker/amplitude", qos.COMMAND)
+        self.frequency = self.create_publisher(Float64, f"{ns}/shaker/frequency", qos.COMMAND)
+        self.reset = self.create_client(Trigger, f"{ns}/sawtooth_twin/reset")
+        self.pause = self.create_client(SetBool, f"{ns}/sawtooth_twin/pause")
+
+    def levels(self) -> list[tuple[str, str]]:
+        return [(s.level, s.message) for d in self.diagnostics
+                for s in ma.diagnostic_statuses(d)]
+
+
+@pytest.fixture
+def graph(context, tmp_path, request):
+    """A twin (namespace /<test name>, as fast as it can, recording) and a probe, spun by one
+    executor; ``spin_until(pred)`` spins until pred() holds."""
+    ns = "/" + request.node.name.split("[")[0][-40:]
+    twin = TwinNode(namespace=ns, context=context, parameter_overrides=[
+        Parameter("real_time_factor", value=0.0), Parameter("record", value=str(tmp_path / "r.mcap")),
+        Parameter("drift_window", value=2.0)])
+    probe = Probe(ns, context)
+    ex = SingleThreadedExecutor(context=context)
+    ex.add_node(twin)
+    ex.add_node(probe)
+
+    def spin_until(pred, timeout=60.0):
+        end = time.monotonic() + timeout
+        while not pred():
+            assert time.monotonic() < end, "timed out"
+            ex.spin_once(timeout_sec=0.02)
+
+    def publish(pub, value):
+        spin_until(lambda: pub.get_subscription_count() > 0)
+        pub.publish(Float64(data=value))
+
+    def call(client, request):
+        assert client.wait_for_service(timeout_sec=10)
+        future = client.call_async(request)
+        spin_until(future.done)
+        return future.result()
+
+    yield twin, probe, spin_until, publish, call
+    ex.remove_node(probe)
+    ex.remove_node(twin)
+    probe.destroy_node()
+    twin.destroy_node()
+    ex.shutdown()
+
+
+def test_poses_at_the_rate_markers_latched_and_recorded_as_published(graph):
+    twin, probe, spin_until, _, _ = graph
+    spin_until(lambda: len(probe.poses) >= 30 and len(probe.clouds) >= 30 and probe.markers)
+    stamps = np.array([ma.nanoseconds(p.header.stamp) for p in probe.poses])
+    # every frame ends on the whole step nearest to k / 30 s (dt = 10 us)
+    steps = stamps // 10**4
+    k = np.rint(steps * 30 / 1e5)
+    assert np.array_equal(np.rint(k * 1e5 / 30), steps) and np.all(np.diff(k) > 0)
+    assert len(probe.poses) >= 0.8 * (stamps[-1] - stamps[0]) / 33_333_333  # few lost
+    assert probe.poses[0].header.frame_id == "channel"
+    walls = ma.marker_polylines(probe.markers[0])["walls"]
+    assert len(walls) == len(twin.twin.sim.geometry.polylines)
+    cloud = ma.cloud_arrays(probe.clouds[-1])
+    assert cloud["tracer"].sum() == twin.twin.sim.tracers.sum() and len(cloud["id"]) == 126
+
+    twin.close_recording()
+    with open(twin.recorder.path, "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        recorded = {ma.nanoseconds(m.header.stamp): m for _, ch, _, m in
+                    reader.iter_decoded_messages(topics=[f"{twin.get_namespace()}/particles"])}
+    for msg in probe.poses:  # the same message went to the graph and to the file
+        rec = recorded[ma.nanoseconds(msg.header.stamp)]
+        got = [(p.position.x, p.position.y, p.orientation.w, p.orientation.x) for p in msg.poses]
+        assert got == [(p.position.x, p.position.y, p.orientation.w, p.orientation.x)
+                       for p in rec.poses]
+
+
+def test_commands_drive_the_spheres_and_a_recording_replays_exactly(graph):
+    twin, probe, spin_until, publish, _ = graph
+    publish(probe.amplitude, 0.012)
+    spin_until(lambda: twin.twin.sim.drive.amplitude == 0.012)
+    t0 = twin.twin.time
+    spin_until(lambda: twin.twin.time > t0 + 3.0)
+    strong = probe.drift[-1]
+    publish(probe.amplitude, 0.004)
+    spin_until(lambda: twin.twin.sim.drive.amplitude == 0.004)
+    t0 = twin.twin.time
+    spin_until(lambda: twin.twin.time > t0 + 3.0)
+    weak = probe.drift[-1]
+    assert strong < 2 * weak < 0  # a larger amplitude drives the spheres faster towards -y
+    publish(probe.amplitude, 0.0)
+    t0 = twin.twin.time
+    spin_until(lambda: twin.twin.time > t0 + 3.0 and len(probe.clouds) > 2)
+    cloud = ma.cloud_arrays(probe.clouds[-1])
+    assert np.hypot(cloud["vx"], cloud["vy"]).max() < 0.05  # at rest
+    twin.close_recording()
+    c = reproduce(twin.recorder.path)
+    assert c.commands == 3 and c.frames > 250 and c.max_difference == 0.0
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf, -0.002, 0.5])
+def test_bad_commands_and_parameters_are_refused_and_the_twin_runs_on(graph, value):
+    twin, probe, spin_until, publish, _ = graph
+    spin_until(lambda: len(probe.poses) > 2)
+    before = twin.twin.sim.drive
+    publish(probe.amplitude, value)
+    spin_until(lambda: any(lv == "WARN" and "rejected amplitude command" in m
+                           for lv, m in probe.levels()))
+    result = twin.set_parameters([Parameter("amplitude", value=value)])[0]
+    assert not result.successful
+    assert not twin.set_parameters([Parameter("frequency", value=float("nan"))])[0].successful
+    assert not twin.set_parameters([Parameter("scene", value="other")])[0].successful  # read only
+    assert twin.twin.sim.drive == before
+    n = len(probe.poses)
+    spin_until(lambda: len(probe.poses) > n + 5)  # still publishing
+    assert twin.set_parameters([Parameter("publish_rate", value=10.0)])[0].successful
+    n = len(probe.poses)
+    spin_until(lambda: len(probe.poses) > n + 3)
+    last = [ma.nanoseconds(p.header.stamp) for p in probe.poses[-3:]]
+    assert np.diff(last).tolist() == [10**8, 10**8]
+
+
+def test_failure_reports_error_closes_the_recording_and_reset_recovers(graph):
+    twin, probe, spin_until, _, call = graph
+    spin_until(lambda: len(probe.poses) > 2)
+    assert call(probe.pause, SetBool.Request(data=True)).success
+    spin_until(lambda: True)
+    t = twin.twin.time
+    for _ in range(20):
+        spin_until(lambda: True)
+    assert twin.twin.time == t  # paused
+    twin.twin.sim.state.trans[3, 7, 1] = np.nan
+    call(probe.pause, SetBool.Request(data=False))
+    spin_until(lambda: any(lv == "ERROR" for lv, _ in probe.levels()))
+    assert twin.recorder.closed
+    with open(twin.recorder.path, "rb") as fh:  # closed cleanly, with its summary
+        assert make_reader(fh).get_summary().statistics.message_count > 0
+    n = len(probe.poses)
+    for _ in range(20):
+        spin_until(lambda: True)
+    assert len(probe.poses) <= n + 5  # stopped (a few may still have been on the way)
+    reply = call(probe.reset, Trigger.Request())
+    assert reply.success and "NaN" in reply.message
+    n = len(probe.poses)
+    spin_until(lambda: len(probe.poses) > n + 3)
+    assert ma.nanoseconds(probe.poses[-1].header.stamp) > round(t * 1e9)
+
+
+# ----------------------------------------------------------------------------- other processes
+def ros_program(module: str, *ros_args: str) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", module, "--ros-args", *ros_args],
+                            cwd=ROOT, env=dict(os.environ), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+
+
+def test_twin_and_commander_programs_over_the_graph(context, tmp_path):
+    """twin_node paced to the wall clock with a shaker_commander: the probe gets poses at the
+    rate, the commands reach the twin and the recording, and the run ends at its duration."""
+    mcap = tmp_path / "x.mcap"
+    twin = ros_program("sawtooth_twin.node", "-r", "__ns:=/xp", "-p", "duration:=4.0",
+                       "-p", "publish_rate:=20.0", "-p", f"record:={mcap}")
+    commander = ros_program("sawtooth_twin.commander", "-r", "__ns:=/xp", "-p",
+                            "profile:=sweep", "-p", "use_sim_time:=true")
+    probe = Probe("/xp", context)
+    ex = SingleThreadedExecutor(context=context)
+    ex.add_node(probe)
+    try:
+        end = time.monotonic() + 120
+        while twin.poll() is None and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        out = twin.communicate(timeout=30)[0]
+    finally:
+        commander.send_signal(signal.SIGINT)
+        commander.wait(timeout=20)
+        ex.shutdown()
+        probe.destroy_node()
+    assert twin.returncode == 0, out
+    assert "duration 4 s reached" in out
+    stamps = [ma.nanoseconds(p.header.stamp) for p in probe.poses]
+    assert len(stamps) >= 40 and set(np.diff(stamps)) == {50_000_000}
+    c = reproduce(mcap)
+    assert c.frames == 80 and c.commands >= 2 and c.max_difference == 0.0
+    with open(mcap, "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        sent = [m.data for _, ch, _, m in reader.iter_decoded_messages(
+            topics=["/xp/shaker/amplitude"])]
+    assert sent[:2] == pytest.approx([0.002, 0.003])  # the sweep's first steps
+
+
+def test_sigkill_leaves_a_readable_recording_and_sigint_closes_it(tmp_path):
+    runs = {}
+    for sig in (signal.SIGKILL, signal.SIGINT):
+        mcap = tmp_path / f"{sig.name}.mcap"
+        p = ros_program("sawtooth_twin.node", "-r", f"__ns:=/{sig.name.lower()}",
+                        "-p", f"record:={mcap}")
+        end = time.monotonic() + 60
+        while (not mcap.exists() or mcap.stat().st_size < 200_000) and time.monotonic() < end:
+            time.sleep(0.2)
+        p.send_signal(sig)
+        p.communicate(timeout=30)
+        runs[sig] = (mcap, p.returncode)
+    mcap, code = runs[signal.SIGKILL]
+    assert code == -signal.SIGKILL
+    n = 0
+    with open(mcap, "rb") as fh:
+        try:
+            for record in StreamReader(fh).records:
+                n += isinstance(record, Message)
+        except EndOfFile:  # the record the kill cut
+            pass
+    assert n > 50
+    mcap, code = runs[signal.SIGINT]
+    assert code == 0
+    with open(mcap, "rb") as fh:
+        assert make_reader(fh).get_summary().statistics.message_count > 50
+
+
+def test_existing_recording_is_not_overwritten(tmp_path):
+    mcap = tmp_path / "keep.mcap"
+    mcap.write_bytes(b"precious")
+    p = ros_program("sawtooth_twin.node", "-p", f"record:={mcap}")
+    out = p.communicate(timeout=60)[0]
+    assert p.returncode == 2 and "overwrite" in out
+    assert mcap.read_bytes() == b"precious"

@@ -1,0 +1,138 @@
+"""The stability report: each outcome is classified correctly, a hang is killed, nothing is NaN."""
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import replace
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from sawtooth_twin import Scene
+from sawtooth_twin.geometry import channel_geometry
+from sawtooth_twin.reports.stability import (CASES, OUTCOMES, Result, _max_overlaps, run_case,
+                                             run_guarded, standard_scene, write_report)
+from sawtooth_twin.scene import ContactLaw
+from sawtooth_twin.stability import max_stable_dt
+
+from conftest import ROOT, scene_dict
+
+BY_NAME = {c.name: c for c in CASES}
+NUMBERS = ("dt", "sim_time", "max_overlap_pair", "max_overlap_wall", "max_speed",
+           "drift_speed", "drift_stderr", "wall_time")
+
+
+def no_nan(r: Result) -> None:
+    for name in NUMBERS:
+        value = getattr(r, name)
+        assert value is None or math.isfinite(value), (r.case, name, value)
+
+
+def test_the_table_covers_the_issue():
+    names = [c.name for c in CASES]
+    assert len(set(names)) == len(names)
+    assert all(c.expected in OUTCOMES for c in CASES)
+    changes = [c.changes for c in CASES]
+    assert any(ch.get("contacts.particle.k_n") == 1e9 for ch in changes)
+    assert any(ch.get("drive.amplitude", 0) >= 0.03 and ch.get("drive.frequency", 0) >= 30
+               for ch in changes)
+    assert any(ch.get("contacts.wall.gamma_n") == 0.0 for ch in changes)
+    assert any(ch.get("particles.fill") == 1.0 for ch in changes)
+    assert {1.0, 1.05} <= {c.dt_factor for c in CASES}
+    assert any(ch.get("particles.count") == 1 for ch in changes)
+
+
+def test_real_steel_at_paper_dt_is_refused_naming_the_largest_dt():
+    r = run_guarded(BY_NAME["steel_paper_dt"], timeout=120)
+    std = Scene.from_yaml(ROOT / "config" / "scenes" / "standard.yaml")
+    steel = std.with_changes(particle_contacts=ContactLaw(1e9, std.particle_contacts.gamma_n),
+                             wall_contacts=ContactLaw(1e9, std.wall_contacts.gamma_n))
+    assert r.outcome == "refused" and "largest dt" in r.message
+    assert f"{max_stable_dt(steel):.3g} s" in r.message
+    no_nan(r)
+
+
+def test_overfilled_is_refused_with_the_scene_error():
+    r = run_guarded(BY_NAME["overfilled_fill"], timeout=120)
+    assert r.outcome == "refused" and r.message.startswith("SceneError")
+    assert "particles.fill = 1.05" in r.message and "(0.0, 1.0]" in r.message
+
+
+def test_a_guard_trip_during_the_run_is_diverged_with_time_and_particle():
+    r = run_guarded(BY_NAME["spin_not_foreseen"], timeout=120)
+    assert r.outcome == "diverged" and "particle 0" in r.message
+    assert 0 < r.sim_time < BY_NAME["spin_not_foreseen"].duration
+    assert f"t = {r.sim_time:.5g} s" in r.message
+    no_nan(r)
+
+
+def test_a_short_run_ran_with_a_finite_summary():
+    case = replace(BY_NAME["touching_head_on"], duration=0.05)
+    r = run_guarded(case, timeout=120)
+    assert r.outcome == "ran", r.message
+    no_nan(r)
+    assert r.sim_time == pytest.approx(0.05) and r.energy_finite
+    assert 0 < r.max_overlap_pair < 0.25  # they start touching and close in: some overlap
+    assert r.spheres == 2
+
+
+def test_a_case_past_its_limit_is_killed_as_a_hang():
+    r = run_guarded(replace(BY_NAME["standard"], duration=1e4), timeout=6)
+    assert r.outcome == "hang" and "killed" in r.message
+    no_nan(r)
+
+
+def test_anything_else_is_failed_not_hidden(monkeypatch):
+    """Faults injected into the engine: an unexpected exception, and a NaN no guard caught."""
+    from sawtooth_twin.simulator import Simulator
+
+    case, base = replace(BY_NAME["touching_head_on"], duration=0.01), standard_scene()
+    run = Simulator.run
+
+    def broken(self, seconds, **kw):
+        raise ZeroDivisionError("injected")
+
+    monkeypatch.setattr(Simulator, "run", broken)
+    r = run_case(case, base)
+    assert r.outcome == "failed" and r.message.startswith("ZeroDivisionError: injected")
+
+    def silent_nan(self, seconds, **kw):  # after the last chunk, where no guard looks again
+        run(self, seconds, **kw)
+        if self.time >= case.duration - 0.5 * self.dt:
+            self.state.trans[1, 0, 0] = np.nan
+
+    monkeypatch.setattr(Simulator, "run", silent_nan)
+    r = run_case(case, base)
+    assert r.outcome == "failed" and "NaN" in r.message
+
+
+def test_overlaps_against_hand_geometry():
+    """Across the periodic seam, and against a flat wall of a straight channel."""
+    R, d, W = 0.006, 0.012, 0.05
+    scene = Scene.from_dict(scene_dict(particles={"positions": [[0.0, 0.01]]},
+                                       contacts={"particle": {"k_n": 1e4},
+                                                 "wall": {"k_n": 1e4}},
+                                       channel={"shape": "straight", "width": W,
+                                                "length": 0.1}))
+    geom = channel_geometry(scene.channel, R)
+    pos = np.array([[0.0, 0.001], [0.0, 0.1 - 0.009],  # 10 mm apart through the seam
+                    [W / 2 - 0.8 * R, 0.05]])           # 0.2 R into the right wall
+    fake = SimpleNamespace(positions=pos, scene=scene, geometry=geom)
+    pair, wall = _max_overlaps(fake)
+    assert pair == pytest.approx(0.002 / d, rel=1e-9)
+    assert wall == pytest.approx(0.2 * R / d, rel=1e-9)
+
+
+def test_the_written_table_reads_back(tmp_path):
+    results = [Result("a", "asked a", "ran", "ran", "fine | ok", spheres=3, dt=1e-5,
+                      sim_time=0.5, max_speed=0.25, energy_finite=True, wall_time=1.5),
+               Result("b", "asked b", "refused", "refused", "no", wall_time=0.5)]
+    csv_path, md_path = write_report(results, tmp_path, command="cmd", wall_time=2.0)
+    with open(csv_path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [(r["case"], r["outcome"], r["message"]) for r in rows] == \
+        [("a", "ran", "fine | ok"), ("b", "refused", "no")]
+    assert float(rows[0]["dt"]) == 1e-5 and rows[1]["dt"] == ""
+    table = [line for line in md_path.read_text().splitlines() if line.startswith("| `")]
+    assert len(table) == 2 and all(line.count(" | ") == 8 for line in table)  # escaped '|'

@@ -1,0 +1,93 @@
+"""The twin's logic without ROS: frames on whole steps, command validation, response of the
+spheres to the drive, failure and reset."""
+import math
+
+import numpy as np
+import pytest
+
+from sawtooth_twin import Scene, SimulationUnstable
+from sawtooth_twin.resources import find_scene
+from sawtooth_twin.twin import CommandRejected, Twin, with_drive
+
+
+@pytest.fixture(scope="module")
+def standard():
+    return Scene.from_yaml(find_scene("standard"))
+
+
+def make_twin(scene, rate=30.0, amplitude=0.0075):
+    return Twin(with_drive(scene, amplitude, 5.0), publish_rate=rate, drift_window=3.0)
+
+
+def test_frames_end_on_whole_steps_at_the_rate(standard):
+    twin = make_twin(standard)
+    stamps = [twin.advance_frame().stamp_ns for _ in range(31)]
+    # 30 Hz at dt = 10 us: 3333 or 3334 steps a frame, exactly 1 s after 30 frames
+    assert set(np.diff([0, *stamps])) <= {33330000, 33340000}
+    assert stamps[29] == 1_000_000_000
+    twin.set_publish_rate(100.0)
+    t0 = twin.time_ns
+    assert [twin.advance_frame().stamp_ns - t0 for _ in range(3)] == [10**7, 2 * 10**7, 3 * 10**7]
+
+
+@pytest.mark.parametrize("name,value", [
+    ("amplitude", math.nan), ("amplitude", math.inf), ("amplitude", -0.001), ("amplitude", 0.5),
+    ("frequency", -1.0), ("frequency", 1e3), ("frequency", "5"), ("frequency", True),
+    ("phase", 0.1)])
+def test_bad_commands_are_refused_naming_the_range_and_change_nothing(standard, name, value):
+    twin = make_twin(standard)
+    twin.advance_frame()
+    before = twin.sim.drive, twin.sim.drive_phase()
+    with pytest.raises(CommandRejected) as err:
+        twin.command(name, value)
+    assert "allowed" in str(err.value)
+    assert (twin.sim.drive, twin.sim.drive_phase()) == before
+    twin.advance_frame()  # and the twin runs on
+
+
+def test_command_the_engine_cannot_resolve_is_refused(standard):
+    twin = make_twin(standard)
+    with pytest.raises(CommandRejected, match="too soft") as err:
+        twin.command("frequency", 30.0)  # 7.5 mm at 30 Hz: impacts at 2.9 m/s
+    assert "0.0075 m at 30 Hz" in str(err.value)
+    assert twin.sim.drive.frequency == 5.0
+    twin.command("amplitude", 0.001)
+    assert twin.command("frequency", 30.0).frequency == 30.0  # 1 mm at 30 Hz is fine
+
+
+def test_drive_commands_move_the_spheres_as_they_should(standard):
+    """A larger amplitude raises the drift (the paper's Fig. 6); zero amplitude stops the plate
+    and damped collisions bring the spheres to rest."""
+    drift = {}
+    for amplitude in (0.004, 0.012):
+        twin = make_twin(standard)
+        for _ in range(60):
+            twin.advance_frame()
+        twin.command("amplitude", amplitude)
+        for _ in range(90):
+            frame = twin.advance_frame()
+        drift[amplitude] = frame.drift
+    assert drift[0.012] < 2 * drift[0.004] < 0  # towards -y, and much faster
+    driven = frame.kinetic_energy
+    twin.command("amplitude", 0.0)
+    for _ in range(90):
+        frame = twin.advance_frame()
+    assert frame.kinetic_energy < 1e-3 * driven
+    assert np.abs(frame.velocities).max() < 0.05
+
+
+def test_failure_stops_the_twin_until_reset_and_the_clock_goes_on(standard):
+    twin = make_twin(standard)
+    twin.advance_frame()
+    twin.sim.state.trans[2, 5, 0] = np.nan
+    with pytest.raises(SimulationUnstable):
+        twin.advance_frame()
+    assert twin.unstable and "NaN" in twin.unstable
+    with pytest.raises(SimulationUnstable, match="reset"):
+        twin.advance_frame()
+    t = twin.time_ns
+    twin.reset()
+    assert twin.unstable is None and twin.time_ns == t
+    frame = twin.advance_frame()
+    assert frame.stamp_ns > t and np.all(np.isfinite(frame.positions))
+    assert frame.positions == pytest.approx(make_twin(standard).advance_frame().positions)
