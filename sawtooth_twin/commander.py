@@ -10,14 +10,12 @@ from __future__ import annotations
 
 import sys
 
-import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import Float64
 
-from . import qos
+from . import qos, ros_main
 from .errors import SceneError
 from .profiles import load_profile
 from .resources import find_profile
@@ -61,25 +59,10 @@ class ShakerCommander(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    """Console script ``shaker_commander`` (Jazzy's main() shape)."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = ShakerCommander()
-        if node.exit_when_done:
-            rclpy.spin_until_future_complete(node, node.finished)
-        else:
-            rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except SceneError as exc:
-        print(f"shaker_commander: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Console script ``shaker_commander``."""
+    return ros_main.run("shaker_commander", ShakerCommander,
+                        until_finished=lambda node: node.exit_when_done, args=args,
+                        refused=(SceneError,))
 
 
 if __name__ == "__main__":

@@ -18,12 +18,10 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.task import Future
@@ -35,7 +33,7 @@ from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
 
-from . import __version__, qos
+from . import __version__, qos, ros_main
 from .errors import SceneError, SimulationUnstable
 from .recording import McapRecorder
 from .resources import find_scene
@@ -355,23 +353,11 @@ class TwinNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    """Console script ``twin_node``: Jazzy's main() shape; exit status 0 when ``duration`` is
-    reached or on Ctrl-C, 2 when the scene or the recording cannot start."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = TwinNode()
-        rclpy.spin_until_future_complete(node, node.finished)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (SceneError, SimulationUnstable, FileExistsError, FileNotFoundError) as exc:
-        print(f"twin_node: {type(exc).__name__}: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Console script ``twin_node``: exit status 0 when ``duration`` is reached or on Ctrl-C,
+    2 when the scene or the recording cannot start."""
+    return ros_main.run("twin_node", TwinNode, until_finished=lambda node: True, args=args,
+                        refused=(SceneError, SimulationUnstable, FileExistsError,
+                                 FileNotFoundError))
 
 
 if __name__ == "__main__":
