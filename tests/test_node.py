@@ -216,8 +216,9 @@ def test_twin_and_commander_programs_over_the_graph(context, tmp_path):
     """twin_node paced to the wall clock with a shaker_commander: the probe gets poses at the
     rate, the commands reach the twin and the recording, and the run ends at its duration."""
     mcap = tmp_path / "x.mcap"
-    twin = ros_program("sawtooth_twin.node", "-r", "__ns:=/xp", "-p", "duration:=4.0",
-                       "-p", "publish_rate:=20.0", "-p", f"record:={mcap}")
+    twin = ros_program("sawtooth_twin.node", "--params-file", str(ROOT / "config/twin.yaml"),
+                       "-r", "__ns:=/xp", "-p", "duration:=4.0", "-p", "publish_rate:=20.0",
+                       "-p", f"record:={mcap}")
     commander = ros_program("sawtooth_twin.commander", "-r", "__ns:=/xp", "-p",
                             "profile:=sweep", "-p", "use_sim_time:=true")
     probe = Probe("/xp", context)
