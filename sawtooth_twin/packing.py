@@ -31,6 +31,7 @@ import numpy as np
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
+from .proximity import closest_pair
 from .scene import Channel
 
 # The final relaxation uses r = R (1 + _SAFETY): the packing is then strictly valid at R with
@@ -98,13 +99,20 @@ def packing_violation(sites: np.ndarray, period: float, radius: float,
         return f"site {i} is {c[i]:.9g} m from a wall (radius {radius:g} m)"
     if len(sites) == 1:
         return ""
+    d_min = 2.0 * radius * lo
+    if period >= 2.0 * d_min:
+        close = closest_pair(sites, d_min, period)
+        if close is not None:
+            return f"sites {close[0]} and {close[1]} are {close[2]:.9g} m apart (diameter " \
+                   f"{2 * radius:g} m)"
+        return ""
+    # A cell shorter than two diameters holds few sites: brute force over three images.
     d = sites[:, None, :] - sites[None, :, :]
     d[..., 1] -= period * np.round(d[..., 1] / period)
-    # Besides the minimum image, the images one period further matter when L < 4R.
     r2 = np.min([d[..., 0] ** 2 + (d[..., 1] + k * period) ** 2 for k in (-1, 0, 1)], axis=0)
     np.fill_diagonal(r2, np.inf)
     i, j = np.unravel_index(np.argmin(r2), r2.shape)
-    if r2[i, j] < (2.0 * radius * lo) ** 2:
+    if r2[i, j] < d_min ** 2:
         return (f"sites {min(i, j)} and {max(i, j)} are {math.sqrt(r2[i, j]):.9g} m apart "
                 f"(diameter {2 * radius:g} m)")
     return ""

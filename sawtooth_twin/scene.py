@@ -15,6 +15,7 @@ import numpy as np
 import yaml
 
 from .errors import SceneError
+from .proximity import closest_pair
 
 
 class YamlLoader(yaml.SafeLoader):
@@ -371,14 +372,10 @@ def _validate(scene: Scene) -> Scene:
 
 
 def _check_no_overlap(pos: np.ndarray, diameter: float, period: float | None) -> None:
-    """Explicit positions must not overlap (brute force: only for given positions)."""
-    d = pos[:, None, :] - pos[None, :, :]
-    if period is not None:
-        d[..., 1] -= period * np.round(d[..., 1] / period)
-    r2 = np.einsum("ijk,ijk->ij", d, d)
-    np.fill_diagonal(r2, np.inf)
-    i, j = np.unravel_index(np.argmin(r2), r2.shape)
-    if r2[i, j] < diameter ** 2 * (1.0 - 1e-9):
-        raise SceneError(f"particles.positions: spheres {min(i, j)} and {max(i, j)} overlap "
-                         f"(centres {math.sqrt(r2[i, j]):.6g} m apart, diameter {diameter:.6g} m); "
-                         "allowed: centres at least one diameter apart")
+    """Explicit positions must not overlap."""
+    close = closest_pair(pos, diameter * (1.0 - 1e-9), period)
+    if close is not None:
+        i, j, r = close
+        raise SceneError(f"particles.positions: spheres {i} and {j} overlap (centres {r:.6g} m "
+                         f"apart, diameter {diameter:.6g} m); allowed: centres at least one "
+                         "diameter apart")

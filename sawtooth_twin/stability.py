@@ -43,6 +43,10 @@ def reference_speed(scene: Scene) -> float:
     if scene.particles.velocities is not None:
         vel = scene.particles.velocities
         v += 2.0 * float(max(math.hypot(*row) for row in vel))
+    if scene.particles.spins is not None and scene.base is not None:
+        # base friction turns a spin w into rolling at up to (2/7) R w
+        w = float(max(math.hypot(*row) for row in scene.particles.spins))
+        v += 2.0 * (2.0 / 7.0) * scene.particles.radius * w
     return v
 
 

@@ -60,10 +60,10 @@ def test_overfilled_is_refused_with_the_scene_error():
 
 
 def test_a_guard_trip_during_the_run_is_diverged_with_time_and_particle():
-    r = run_guarded(BY_NAME["spin_not_foreseen"], timeout=120)
-    assert r.outcome == "diverged" and "particle 0" in r.message
-    assert 0 < r.sim_time < BY_NAME["spin_not_foreseen"].duration
-    assert f"t = {r.sim_time:.5g} s" in r.message
+    r = run_guarded(BY_NAME["guards_without_check"], timeout=120)
+    assert r.outcome == "diverged" and "particle" in r.message
+    assert 0 < r.sim_time < BY_NAME["guards_without_check"].duration
+    assert f"t = {r.sim_time:.6g} s" in r.message
     no_nan(r)
 
 

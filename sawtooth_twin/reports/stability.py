@@ -26,6 +26,7 @@ import multiprocessing
 import platform
 import time
 import traceback
+from unittest import mock
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -48,6 +49,7 @@ class Case:
     expected: str = "ran"
     dt_factor: float | None = None
     note: str = ""
+    checked: bool = True  # False: skip stability.check_scene, to test the run-time guards alone
 
 
 @dataclass(frozen=True)
@@ -134,12 +136,17 @@ CASES: tuple[Case, ...] = (
     Case("largest", "100 cells at phi/phi_c = 1: 2100 spheres", {"particles.fill": 1.0,
                                                                  "channel.cells": 100},
          duration=0.1),
-    Case("spin_not_foreseen", "a sphere spinning at 3000 rad/s (rim speed 18 m/s), plate at rest",
+    Case("spinning_start", "a sphere spinning at 300 rad/s (rim speed 1.8 m/s), plate at rest",
          {**_NO_FILL, "particles.positions": [[0.0, 0.03], [0.0, 0.2]],
-          "particles.spins": [[-3000.0, 0.0], [0.0, 0.0]], "drive.amplitude": 0.0},
-         duration=1.0, expected="diverged",
-         note="check_scene's reference speed leaves out initial spins, so the runaway bound "
-              "(10 v_ref = 1 m/s) is below what base friction legitimately gives this sphere"),
+          "particles.spins": [[-300.0, 0.0], [0.0, 0.0]], "drive.amplitude": 0.0},
+         duration=1.0,
+         note="base friction turns the spin into rolling at (2/7) R w = 0.51 m/s; the reference "
+              "speed of the checks and guards counts it"),
+    Case("guards_without_check", "real steel at 30 x its largest stable dt, the up-front check "
+         "bypassed", _STEEL, duration=0.3, expected="diverged", checked=False, dt_factor=30.0,
+         note="what check_scene refuses, run anyway: the run-time guards must stop it (the "
+              "check is conservative: steel at 1e-5 s, refused above, runs when forced, and "
+              "the standard scene runs at 8 x its limit, inaccurately; see the accuracy study)"),
 )
 
 
@@ -160,30 +167,16 @@ def build_scene(case: Case, base: Mapping[str, Any]):
 
 def _max_overlaps(sim) -> tuple[float, float]:
     """Largest sphere-sphere and sphere-wall overlap now, as fractions of the diameter."""
-    from scipy.spatial import cKDTree
+    from ..proximity import closest_pair
 
     d = sim.scene.particles.diameter
     pos = sim.positions
-    pair = 0.0
-    if len(pos) > 1:
-        x = pos[:, 0] - pos[:, 0].min()
-        if sim.geometry is not None:  # periodic along y only: pad x so it never wraps
-            period = sim.geometry.period
-            y = np.mod(pos[:, 1], period)
-            y[y >= period] = 0.0
-            tree = cKDTree(np.c_[x, y], boxsize=[x.max() + 3 * d, period])
-        else:
-            tree, period = cKDTree(np.c_[x, pos[:, 1]]), None
-        ij = tree.query_pairs(d, output_type="ndarray")
-        if len(ij):
-            sep = pos[ij[:, 0]] - pos[ij[:, 1]]
-            if period is not None:
-                sep[:, 1] -= period * np.round(sep[:, 1] / period)
-            pair = float(np.max(d - np.hypot(sep[:, 0], sep[:, 1]))) / d
+    close = closest_pair(pos, d, sim.geometry.period if sim.geometry is not None else None)
+    pair = 0.0 if close is None else (d - close[2]) / d
     wall = 0.0
     if sim.geometry is not None:
         wall = max(0.0, float(np.max(0.5 * d - sim.geometry.clearance(pos)))) / d
-    return max(pair, 0.0), wall
+    return pair, wall
 
 
 def run_case(case: Case, base: Mapping[str, Any]) -> Result:
@@ -207,11 +200,15 @@ def run_case(case: Case, base: Mapping[str, Any]) -> Result:
         except SceneError as exc:
             return done("refused", f"SceneError: {exc}")
         out.update(spheres=scene.particles.count, dt=scene.integrator.dt)
-        try:
-            stability.check_scene(scene)
-        except SimulationUnstable as exc:
-            return done("refused", f"SimulationUnstable: {exc}")
-        sim = Simulator(scene)
+        if case.checked:
+            try:
+                stability.check_scene(scene)
+            except SimulationUnstable as exc:
+                return done("refused", f"SimulationUnstable: {exc}")
+            sim = Simulator(scene)
+        else:
+            with mock.patch.object(stability, "check_scene", lambda scene: None):
+                sim = Simulator(scene)
         overlap_p, overlap_w, vmax, finite = *_max_overlaps(sim), 0.0, True
         steps = round(case.duration / sim.dt)
         for k in range(1, SAMPLES + 1):
