@@ -301,8 +301,8 @@ class TwinNode(Node):
         changes = {p.name: p.value for p in params}
         try:
             for name, value in changes.items():
-                p = PARAMETERS[name]
-                if p.lo is not None:
+                p = PARAMETERS.get(name)  # None: rclpy's own, e.g. use_sim_time
+                if p is not None and p.lo is not None:
                     checked_value(name, value, p.lo, p.hi)
             if "amplitude" in changes or "frequency" in changes:
                 drive = self.twin.sim.drive

@@ -169,6 +169,7 @@ def test_bad_commands_and_parameters_are_refused_and_the_twin_runs_on(graph, val
     assert not result.successful
     assert not twin.set_parameters([Parameter("frequency", value=float("nan"))])[0].successful
     assert not twin.set_parameters([Parameter("scene", value="other")])[0].successful  # read only
+    assert twin.set_parameters([Parameter("use_sim_time", value=False)])[0].successful  # rclpy's
     assert twin.twin.sim.drive == before
     n = len(probe.poses)
     spin_until(lambda: len(probe.poses) > n + 5)  # still publishing
