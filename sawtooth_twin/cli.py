@@ -99,6 +99,9 @@ def _add_sweep(sub) -> None:
     def run(args: argparse.Namespace) -> int:
         from .sweep import command
 
+        if args.fast and (args.method is not None or args.dt is not None):
+            swp.error("--fast sets both the integrator and dt; give either --fast or "
+                      "--method/--dt")
         return command(args)
 
     swp = sub.add_parser("sweep", help="run a grid of scenes on Dask into one CSV (resumes)")
@@ -112,6 +115,10 @@ def _add_sweep(sub) -> None:
     swp.add_argument("--method", choices=("gear5", "verlet"),
                      help="override every run's integrator")
     swp.add_argument("--dt", type=float, help="override every run's time step [s]")
+    swp.add_argument("--fast", action="store_true",
+                     help="use the cheapest integrator and dt that keep the standard scene's "
+                          "drift within 2 %% of the reference (docs/accuracy; not with "
+                          "--method/--dt)")
     swp.add_argument("--quiet", action="store_true", help="no progress bar")
     swp.set_defaults(func=run)
 
@@ -132,6 +139,35 @@ def _add_stability(sub) -> None:
     stb.add_argument("--only", nargs="+", metavar="CASE", help="run only these cases")
     stb.add_argument("--quiet", action="store_true", help="no progress bar")
     stb.set_defaults(func=run)
+
+
+def _add_accuracy(sub) -> None:
+    """The ``accuracy`` subcommand: error against run time of each integrator (imports the
+    study, Dask and matplotlib only when run)."""
+
+    def run(args: argparse.Namespace) -> int:
+        from .reports.accuracy import command
+
+        return command(args)
+
+    acc = sub.add_parser("accuracy", help="measure each integrator's error against its run "
+                                          "time and write the accuracy report")
+    acc.add_argument("--out", default="docs/accuracy",
+                     help="folder for accuracy.md, accuracy.csv and work_precision.png "
+                          "(default: docs/accuracy)")
+    acc.add_argument("--only", nargs="+", choices=("a", "b", "c"),
+                     help="run only these studies: a (single collisions), b (trajectory), "
+                          "c (drift speed)")
+    acc.add_argument("--workers", type=int,
+                     help="local Dask worker processes (default: one per core; 0: run in "
+                          "this process)")
+    acc.add_argument("--seeds", type=int, default=10, help="seeds per dt in study c (10)")
+    acc.add_argument("--duration", type=float, default=17.0,
+                     help="simulated seconds per run in study c, warm-up included (17)")
+    acc.add_argument("--warmup", type=float, default=2.0,
+                     help="seconds left out of study c's drift (2)")
+    acc.add_argument("--quiet", action="store_true", help="no progress bar")
+    acc.set_defaults(func=run)
 
 
 def _add_node(sub) -> None:
@@ -181,6 +217,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_replay(sub)
     _add_sweep(sub)
     _add_stability(sub)
+    _add_accuracy(sub)
     _add_node(sub)
     demo.add_parser(sub)
     return parser

@@ -656,6 +656,10 @@ def command(args: Any) -> int:
     spec = load_spec(find_spec(args.spec))
     out = Path(args.out or f"{spec.name}.csv")
     integrator = {"method": args.method, "dt": args.dt}
+    if getattr(args, "fast", False):  # the accuracy study's cheapest setting within 2 %
+        from .reports.accuracy import FAST_INTEGRATOR
+
+        integrator = dict(FAST_INTEGRATOR)
     try:
         summary = run_sweep(spec, out, scheduler=args.scheduler, workers=args.workers,
                             integrator=integrator, progress=not args.quiet)

@@ -1,6 +1,8 @@
 """Independent references, written apart from the engine: scipy ODE solutions and closed forms.
 
-Nothing here imports the engine.
+The single-collision references live in ``sawtooth_twin/reports/reference.py`` (the accuracy
+study uses them too) and are re-exported here; that module imports nothing of the engine, and
+neither does the rest of this file.
 """
 from __future__ import annotations
 
@@ -9,47 +11,8 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-RTOL = 1e-12
-ATOL = 1e-15
-
-
-def hertz_collision(v: float, *, k_n: float, gamma_n: float, m_eff: float, d: float,
-                    clamp: bool = True) -> tuple[float, float]:
-    """Head-on collision at approach speed v [m/s] of the force law
-    F = sqrt(delta/d) (k_n delta + gamma_n m_eff delta'), clamped at 0 when ``clamp``.
-    Integrates m_eff delta'' = -F with DOP853 until the spheres separate.
-    Returns (restitution coefficient, contact duration [s])."""
-
-    def force(delta: float, rate: float) -> float:
-        f = math.sqrt(max(delta, 0.0) / d) * (k_n * delta + gamma_n * m_eff * rate)
-        return max(f, 0.0) if clamp else f
-
-    def rhs(t, y):
-        return [y[1], -force(y[0], y[1]) / m_eff]
-
-    def separated(t, y):
-        return y[0]
-    separated.terminal = True
-    separated.direction = -1
-
-    t_scale = 2.9433 * (5.0 * m_eff * math.sqrt(d) / (4.0 * k_n)) ** 0.4 * v ** -0.2
-    # start a hair inside the contact so that the event at delta = 0 is the end
-    t0 = 1e-9 * t_scale
-    sol = solve_ivp(rhs, (0.0, 20 * t_scale), [v * t0, v], method="DOP853", rtol=RTOL,
-                    atol=ATOL * v, events=separated, dense_output=False)
-    if not sol.t_events[0].size:
-        # with the clamp a strongly damped contact can end with delta > 0 and no force:
-        # it separates when the rate turns negative at zero force
-        raise RuntimeError("no separation found")
-    t_end = sol.t_events[0][0] + t0
-    v_end = sol.y_events[0][0][1]
-    return -v_end / v, t_end
-
-
-def undamped_hertz_duration(v: float, *, k_n: float, m_eff: float, d: float) -> float:
-    """t_c = 2.9433 (5 m_eff / (4 rho))^(2/5) v^(-1/5), rho = k_n / sqrt(d) (Hertz)."""
-    rho = k_n / math.sqrt(d)
-    return 2.9433 * (5.0 * m_eff / (4.0 * rho)) ** 0.4 * v ** -0.2
+from sawtooth_twin.reports.reference import (ATOL, RTOL, hertz_collision,  # noqa: F401
+                                             undamped_hertz_duration)
 
 
 def ramirez_restitution_first_order(v: float, *, k_n: float, gamma_n: float, m_eff: float,

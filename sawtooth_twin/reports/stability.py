@@ -145,8 +145,8 @@ CASES: tuple[Case, ...] = (
     Case("guards_without_check", "real steel at 30 x its largest stable dt, the up-front check "
          "bypassed", _STEEL, duration=0.3, expected="diverged", checked=False, dt_factor=30.0,
          note="what check_scene refuses, run anyway: the run-time guards must stop it (the "
-              "check is conservative: steel at 1e-5 s, refused above, runs when forced, and "
-              "the standard scene runs at 8 x its limit, inaccurately; see the accuracy study)"),
+              "check is conservative: steel at 1e-5 s, refused above, runs 0.3 s when forced; "
+              "see docs/accuracy for how far past the limit the physics holds)"),
 )
 
 
