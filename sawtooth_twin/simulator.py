@@ -23,6 +23,7 @@ from .state import State
 _KERNELS: dict[Plan, Callable] = {}
 CHUNK_STEPS = 20_000  # steps per kernel call: Python overhead and checkpoint copies are rare
 SAMPLE_BUFFER = 256   # samples the kernel can write before Python drains them
+MIN_PAIR_EVENTS = 1 << 16  # rows of the pair-event buffer at least (it also follows the list)
 # Stands in for the walls of a channel-less scene: its kernel has no wall code to read it.
 _NO_WALLS = WallArrays(*([np.zeros((0, 2))] * 3), np.zeros(0), *([np.zeros((0, 2))] * 3),
                        *([np.zeros(1, np.int64)] * 4), np.zeros(2))
@@ -93,8 +94,8 @@ class Simulator:
         self._mean_y0 = float(np.mean(pos[:, 1]))
         self.neighbours = NeighbourList.empty(n)
         self._scratch = np.zeros((4, n, 2))  # kernel work arrays
-        cap = max(1 << 16, 4 * n * self.neighbours.nbr.shape[1])
-        self._pair_events = np.zeros((cap, 4))
+        self._touched = np.zeros(n, np.bool_)  # the wall loop's, all False between steps
+        self._pair_events = np.zeros((0, 4))  # sized to the pair list in _fit_event_buffers
         self._wall_events = np.zeros((max(1 << 14, 4 * n), 5))
         self._n_pair = np.zeros(1, np.int64)
         self._n_wall = np.zeros(1, np.int64)
@@ -230,8 +231,18 @@ class Simulator:
             if progress is not None:
                 progress(chunk)
 
+    def _fit_event_buffers(self) -> None:
+        """Give the (drained) pair-event buffer room for a few steps' worth of events of every
+        listed pair: the kernel stops with EVENTS_FULL while the room is below the pair
+        capacity, so a buffer smaller than that would never let it step."""
+        need = 4 * self.neighbours.pair_capacity
+        if self._pair_events.shape[0] < need:
+            assert self._n_pair[0] == 0, "pair events must be drained before resizing"
+            self._pair_events = np.zeros((max(MIN_PAIR_EVENTS, need), 4))
+
     def _advance(self, nsteps: int) -> None:
         self._drain_events()
+        self._fit_event_buffers()
         logs = (self._pair_log, self._wall_log, self._sample_log)
         checkpoint = (self.state.copy(), self.neighbours.copy(), [len(g) for g in logs])
         done = 0
@@ -242,6 +253,10 @@ class Simulator:
             self._drain_events()
             if status == step_kernel.NEIGHBOURS_FULL:
                 self.neighbours = self.neighbours.grown()
+                self._fit_event_buffers()
+            elif status == step_kernel.EVENTS_FULL and steps == 0:
+                # the buffers were drained before the call: they can never have room
+                raise RuntimeError("event buffers smaller than one step's events (a bug)")
             elif status in (step_kernel.NOT_FINITE, step_kernel.OVERLAP, step_kernel.RUNAWAY):
                 t = (int(self.state.step[0]) + 1) * self.dt
                 self.state.restore(checkpoint[0])
@@ -271,7 +286,8 @@ class Simulator:
         walls = self.geometry.walls.arrays if self.geometry is not None else _NO_WALLS
         return self._kernel(
             nsteps, int(s.step[0]), s.trans, s.rot, s.anchor, s.image, s.rolling, s.slip_u,
-            self._scratch, nl.nbr, nl.count, nl.start_step, nl.wall_items, nl.wall_count,
+            self._scratch, self._touched, nl.pair_start, nl.pair_i, nl.pair_j, nl.pair_since,
+            nl.spare_start, nl.spare_j, nl.spare_since, nl.wall_start, nl.wall_i, nl.wall_item,
             nl.ref_positions, nl.stale, nl.builds, walls, s.wall_since, self._pair_events,
             self._n_pair, self._wall_events, self._n_wall, self._sample_buffer, self._n_samples,
             self.sample_steps, self._params, self._drive)

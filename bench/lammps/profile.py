@@ -3,10 +3,9 @@
 A Simulator runs the workload for a while; then its prediction, pair-force, wall-force,
 correction and list-rebuild kernels are each called many times inside a numba loop on a copy of
 that state (no Python call overhead), and the whole step is timed by ``sim.run``. The minimum of
-several repetitions is kept: other processes on a shared machine only ever add time. A
-variant measures a layout change without touching the engine: the pair kernel on neighbour
-lists trimmed to their widest row (the engine allocates 16 columns). This reads the
-Simulator's internals (state, neighbour lists, parameters) and changes nothing in the engine.
+several repetitions is kept: other processes on a shared machine only ever add time. This
+reads the Simulator's internals (state, neighbour lists, parameters) and changes nothing in
+the engine.
 """
 from __future__ import annotations
 
@@ -30,7 +29,7 @@ def _timing_loops(gear: bool):
     from sawtooth_twin.kernels.cell_list import build_neighbours
     from sawtooth_twin.kernels.integrators import correct_all, predict_all
     from sawtooth_twin.kernels.pairs import pair_forces
-    from sawtooth_twin.kernels.walls import build_wall_lists, wall_forces
+    from sawtooth_twin.kernels.walls import build_wall_items, wall_item_forces
 
     opts = {**JIT_OPTIONS, "cache": False}
     GEAR = gear
@@ -46,24 +45,26 @@ def _timing_loops(gear: bool):
             correct_all(GEAR, tr_f, acc_f, half_dt2)
 
     @numba.njit(**opts)
-    def pairs(K, pos, vel, force, nbr, cnt, period, d, k_n, gamma_m, inv_d, start, step, ev,
-              nev):
-        for _ in range(K):
-            pair_forces(pos, vel, force, nbr, cnt, period, True, d, k_n, gamma_m, inv_d, True,
-                        start, step, ev, nev)
-
-    @numba.njit(**opts)
-    def walls(K, pos, vel, force, w, items, cnt, radius, k_w, gamma_mw, inv_d, since, step,
+    def pairs(K, pos, vel, force, pstart, pi, pj, period, d, k_n, gamma_m, inv_d, since, step,
               ev, nev):
         for _ in range(K):
-            wall_forces(pos, vel, force, w, items, cnt, radius, k_w, gamma_mw, inv_d, True,
-                        since, step, ev, nev)
+            pair_forces(pos, vel, force, pstart, pi, pj, period, True, d, k_n, gamma_m, inv_d,
+                        True, since, step, ev, nev)
 
     @numba.njit(**opts)
-    def rebuild(K, pos, cutoff, period, nbr, cnt, start, w, inv_bin, reach, items, wcnt):
+    def walls(K, pos, vel, force, w, wstart, wi, witem, radius, k_w, gamma_mw, inv_d, touched,
+              since, step, ev, nev):
         for _ in range(K):
-            build_neighbours(pos, cutoff, period, nbr, cnt, True, start)
-            build_wall_lists(pos, w, inv_bin, reach, items, wcnt)
+            wall_item_forces(pos, vel, force, w, wstart, wi, witem, radius, k_w, gamma_mw,
+                             inv_d, True, touched, since, step, ev, nev)
+
+    @numba.njit(**opts)
+    def rebuild(K, pos, cutoff, period, pairs, w, inv_bin, reach, wstart, wi, witem):
+        pstart, pi, pj, since, spare_start, spare_j, spare_since = pairs
+        for _ in range(K):
+            build_neighbours(pos, cutoff, period, pstart, pi, pj, True, since, spare_start,
+                             spare_j, spare_since)
+            build_wall_items(pos, w, inv_bin, reach, wstart, wi, witem)
 
     return predict, correct, pairs, walls, rebuild
 
@@ -76,8 +77,9 @@ def kernel_breakdown(w: Workload, method: str, *, warmup_steps: int, steps: int,
     correct, rebuild (one build times the builds per step); 'step': the whole kernel over
     ``steps`` steps (sim.run, best of ``repeats``); 'rest': what the parts leave of it (force
     zeroing, accelerations, guards, periodic wrap, skin check, the Python loop around the
-    kernel); 'pairs, trimmed list': the pair kernel on lists cut to their widest row (the
-    engine allocates 16 columns); builds_per_step, neighbours_per_sphere (half list), wall_items_per_sphere."""
+    kernel); 'pairs, trimmed list': the pair kernel on copies of the flat list cut to the
+    pairs in use (the engine's has spare capacity, see neighbours.INITIAL_PAIRS_PER_SPHERE);
+    builds_per_step, neighbours_per_sphere (half list), wall_items_per_sphere."""
     n = w.count
     sim = Simulator(Scene.from_dict(w.scene_dict(method)))
     sim.run(warmup_steps * w.dt)
@@ -95,7 +97,8 @@ def kernel_breakdown(w: Workload, method: str, *, warmup_steps: int, steps: int,
         sim.run(per_period // phases * w.dt)
         for name, t in _time_kernels(sim, loops, calls, repeats).items():
             sums[name] = sums.get(name, 0.0) + t / phases
-        counts += (sim.neighbours.count.mean() / phases, sim.neighbours.wall_count.mean() / phases)
+        nl = sim.neighbours
+        counts += (nl.pair_start[-1] / n / phases, nl.wall_start[-1] / n / phases)
     out = {k: v / n * 1e9 for k, v in sums.items()}
     out["rebuild"] *= builds_per_step
     out["step"] = min(runs) / (steps * n) * 1e9
@@ -119,31 +122,35 @@ def _time_kernels(sim: Simulator, loops, calls: int, repeats: int) -> dict[str, 
     force = np.zeros((n, 2))
     acc_f = np.zeros(2 * n)
     v_f = np.zeros(2 * n)
-    ev_p = np.zeros((max(1 << 16, 4 * n * nl.nbr.shape[1]), 4))
+    ev_p = np.zeros((max(1 << 16, 4 * nl.pair_capacity), 4))
     ev_w = np.zeros((max(1 << 14, 4 * n), 5))
     nev = np.zeros(1, np.int64)
     walls_arr = sim.geometry.walls.arrays
     since = s.wall_since.copy()
     step = sim.step_count
-    mp = max(1, int(nl.count.max()))
-    nbr_t = np.ascontiguousarray(nl.nbr[:, :mp])
-    start_t = np.ascontiguousarray(nl.start_step[:, :mp])
+    touched = np.zeros(n, np.bool_)
+    pair_arrays = (nl.pair_start, nl.pair_i, nl.pair_j, nl.pair_since, nl.spare_start,
+                   nl.spare_j, nl.spare_since)
+    used = int(nl.pair_start[-1])
+    # copies: the rebuild job below rewrites nl's lists from the current positions
+    trimmed = [nl.pair_start.copy(), *(a[:used].copy() for a in (nl.pair_i, nl.pair_j,
+                                                                 nl.pair_since))]
 
-    def pair_job(nbr, start):
-        return lambda k: pairs(k, pos, vel, force, nbr, nl.count, prm.period, prm.diameter,
-                               prm.k_n, prm.gamma_m, prm.inv_d, start, step, ev_p, nev)
+    def pair_job(pstart, pi, pj, since_p):
+        return lambda k: pairs(k, pos, vel, force, pstart, pi, pj, prm.period, prm.diameter,
+                               prm.k_n, prm.gamma_m, prm.inv_d, since_p, step, ev_p, nev)
 
     jobs = {
         "predict": lambda k: predict(k, tr_f, v_f, prm.inv_dt),
-        "pairs": pair_job(nl.nbr, nl.start_step),
-        "walls": lambda k: walls(k, pos, vel, force, walls_arr, nl.wall_items, nl.wall_count,
-                                 prm.radius, prm.k_w, prm.gamma_mw, prm.inv_d, since, step,
-                                 ev_w, nev),
+        "pairs": pair_job(nl.pair_start, nl.pair_i, nl.pair_j, nl.pair_since),
+        "walls": lambda k: walls(k, pos, vel, force, walls_arr, nl.wall_start, nl.wall_i,
+                                 nl.wall_item, prm.radius, prm.k_w, prm.gamma_mw, prm.inv_d,
+                                 touched, since, step, ev_w, nev),
         "correct": lambda k: correct(k, tr_f, acc_f, prm.half_dt2),
-        "rebuild": lambda k: rebuild(k, pos, prm.cutoff, prm.period, nl.nbr, nl.count,
-                                     nl.start_step, walls_arr, prm.inv_bin, prm.wall_reach,
-                                     nl.wall_items, nl.wall_count),
-        "pairs, trimmed list": pair_job(nbr_t, start_t),
+        "rebuild": lambda k: rebuild(k, pos, prm.cutoff, prm.period, pair_arrays, walls_arr,
+                                     prm.inv_bin, prm.wall_reach, nl.wall_start, nl.wall_i,
+                                     nl.wall_item),
+        "pairs, trimmed list": pair_job(*trimmed),
     }
     out = {}
     for name, job in jobs.items():

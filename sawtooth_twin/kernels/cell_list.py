@@ -1,4 +1,4 @@
-"""Cell list -> half neighbour list (pairs i < j within ``cutoff``), rebuilt only on demand."""
+"""Cell list -> flat half neighbour list (pairs i < j within ``cutoff``), rebuilt only on demand."""
 import math
 
 import numpy as np
@@ -8,20 +8,20 @@ from .contact import minimum_image
 
 
 @kernel
-def build_neighbours(pos, cutoff, period, nbr, nbr_count, track, nbr_start_step):
-    """Fill ``nbr[i, :nbr_count[i]]`` with the j > i closer than ``cutoff`` [m].
+def build_neighbours(pos, cutoff, period, start, pair_i, pair_j, track, since, spare_start,
+                     spare_j, spare_since):
+    """Write the pairs i < j closer than ``cutoff`` [m] into the flat list, row by row: pair
+    p in [start[i], start[i + 1]) is (pair_i[p] = i, pair_j[p]).
 
-    pos: (n, 2) [m]; period [m] along y, or 0 for no periodicity; nbr: (n, maxn) int64;
-    nbr_count: (n,) int64. With ``track`` the contact start steps ``nbr_start_step`` (n, maxn)
-    of pairs that stay listed are carried over (-1: not in contact).
-    Returns False if some particle has more than maxn neighbours (nothing usable then).
+    pos: (n, 2) [m]; period [m] along y, or 0 for no periodicity; start: (n + 1,) int64;
+    pair_i, pair_j: (cap,) int64. With ``track`` the contact start steps ``since`` (cap,) of
+    pairs that stay listed are carried over (-1: not in contact); the previous list is kept in
+    the spare buffers (spare_start (n + 1,), spare_j, spare_since (cap,)) meanwhile.
+    Returns False if more than cap pairs were found; the previous list is then left in place
+    (with ``track``; without, the list is unusable), so nothing is lost by growing and
+    rebuilding.
     """
     n = pos.shape[0]
-    maxn = nbr.shape[1]
-    if track:
-        old_nbr = nbr.copy()
-        old_count = nbr_count.copy()
-        old_start = nbr_start_step.copy()
     xmin = np.inf
     xmax = -np.inf
     ymin = np.inf
@@ -61,10 +61,19 @@ def build_neighbours(pos, cutoff, period, nbr, nbr_count, track, nbr_start_step)
         nxt[i] = head[c]
         head[c] = i
     cut2 = cutoff * cutoff
-    ok = True
+    cap = pair_j.shape[0]
+    if track:
+        # keep the previous list: its rows give the start steps of pairs still listed
+        for i in range(n + 1):
+            spare_start[i] = start[i]
+        for p in range(start[n]):
+            spare_j[p] = pair_j[p]
+            spare_since[p] = since[p]
     dys = np.array([-1, 0, 1]) if ncy >= 3 else np.array([0])
+    k = 0
     for i in range(n):
-        cnt = 0
+        start[i] = k
+        row = k
         xi = pos[i, 0]
         yi = pos[i, 1]
         for da in range(-1, 2):
@@ -85,20 +94,32 @@ def build_neighbours(pos, cutoff, period, nbr, nbr_count, track, nbr_start_step)
                         if periodic:
                             dy = minimum_image(dy, period)
                         if dx * dx + dy * dy < cut2:
-                            if cnt < maxn:
-                                nbr[i, cnt] = j
-                            cnt += 1
+                            if k < cap:
+                                pair_i[k] = i
+                                pair_j[k] = j
+                            k += 1
                     j = nxt[j]
-        if cnt > maxn:
-            ok = False
-        nbr_count[i] = min(cnt, maxn)
-        if track:
-            for q in range(nbr_count[i]):
-                j = nbr[i, q]
+        if track and k <= cap:
+            for q in range(row, k):
+                j = pair_j[q]
                 s = -1
-                for p in range(old_count[i]):
-                    if old_nbr[i, p] == j:
-                        s = old_start[i, p]
+                for p in range(spare_start[i], spare_start[i + 1]):
+                    if spare_j[p] == j:
+                        s = spare_since[p]
                         break
-                nbr_start_step[i, q] = s
-    return ok
+                since[q] = s
+    if k > cap:
+        if track:  # put the previous list back
+            for i in range(n + 1):
+                start[i] = spare_start[i]
+            for p in range(start[n]):
+                pair_j[p] = spare_j[p]
+                since[p] = spare_since[p]
+            for i in range(n):
+                for p in range(start[i], start[i + 1]):
+                    pair_i[p] = i
+        else:
+            start[n] = 0
+        return False
+    start[n] = k
+    return True

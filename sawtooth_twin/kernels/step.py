@@ -12,7 +12,7 @@ from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_
 from .cell_list import build_neighbours
 from .integrators import correct, correct_all, predict, predict_all
 from .pairs import pair_forces
-from .walls import build_wall_lists, wall_forces
+from .walls import build_wall_items, wall_item_forces
 
 # EVENTS_FULL: an event or sample buffer is full (drain it and call again)
 DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
@@ -36,12 +36,13 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratc
     for sliding spheres only; a sphere that starts to slide gets its spin stack written from
     its (predicted) translation. The flags are the caller's compile-time constants.
     spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since) state arrays; scratch =
-    (x_ev, v_ev, w_ev, force, alpha); lists = (nbr, nbr_count, nbr_start, wall_items,
-    wall_count); events = (pair_events, n_pair_events, wall_events, n_wall_events).
+    (x_ev, v_ev, w_ev, force, alpha); lists = (pair_start, pair_i, pair_j, pair_since,
+    wall_start, wall_i, wall_item, touched) (see ``neighbours.NeighbourList``; touched: (n,)
+    bool all False); events = (pair_events, n_pair_events, wall_events, n_wall_events).
     Returns (largest overlap [m], its particle)."""
     tr, rot, anchor, image, rolling, slip_u, wall_since = spheres
     x_ev, v_ev, w_ev, force, alpha = scratch
-    nbr, nbr_count, nbr_start, wall_items, wall_count = lists
+    pair_start, pair_i, pair_j, pair_since, wall_start, wall_i, wall_item, touched = lists
     pair_events, n_pair_events, wall_events, n_wall_events = events
     n = x_ev.shape[0]
     period = prm.period if PERIODIC else 0.0
@@ -49,13 +50,14 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratc
     worst_i = -1
     if PAIRS:
         worst, worst_i = pair_forces(
-            x_ev, v_ev, force, nbr, nbr_count, period, PERIODIC, prm.diameter,
-            prm.k_n, prm.gamma_m, prm.inv_d, OBSERVE, nbr_start, step,
+            x_ev, v_ev, force, pair_start, pair_i, pair_j, period, PERIODIC, prm.diameter,
+            prm.k_n, prm.gamma_m, prm.inv_d, OBSERVE, pair_since, step,
             pair_events, n_pair_events)
     if WALLS:
-        o, oi = wall_forces(
-            x_ev, v_ev, force, walls, wall_items, wall_count, prm.radius, prm.k_w, prm.gamma_mw,
-            prm.inv_d, OBSERVE, wall_since, step, wall_events, n_wall_events)
+        o, oi = wall_item_forces(
+            x_ev, v_ev, force, walls, wall_start, wall_i, wall_item, prm.radius, prm.k_w,
+            prm.gamma_mw, prm.inv_d, OBSERVE, touched, wall_since, step, wall_events,
+            n_wall_events)
         if o > worst:
             worst = o
             worst_i = oi
@@ -68,7 +70,9 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratc
 
     # forces -> accelerations, in place
     for i in range(n):
-        fox = force[i, 0] + drive_fx
+        fox = force[i, 0]
+        if DRIVE:
+            fox += drive_fx
         foy = force[i, 1]
         if BASE:
             was_rolling = rolling[i]
@@ -113,16 +117,21 @@ def write_sample(tr, image, period, mass, inv_dt, step, dt, samples, n_samples):
 
 
 @inline_kernel
-def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, nbr, nbr_count, nbr_start,
-                  walls, wall_items, wall_count, ref_pos):
+def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs, walls, wall_list,
+                  ref_pos):
     """Rebuild the pair and wall lists from the current positions and remember the unwrapped
-    positions [m] for the rebuild rule. Returns False if a list overflowed."""
+    positions [m] for the rebuild rule. pairs = (pair_start, pair_i, pair_j, pair_since,
+    spare_start, spare_j, spare_since), wall_list = (wall_start, wall_i, wall_item).
+    Returns False if a list overflowed."""
     if PAIRS:
-        if not build_neighbours(tr[0], prm.cutoff, period, nbr, nbr_count, OBSERVE, nbr_start):
+        pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since = pairs
+        if not build_neighbours(tr[0], prm.cutoff, period, pair_start, pair_i, pair_j, OBSERVE,
+                                pair_since, spare_start, spare_j, spare_since):
             return False
     if WALLS:
-        if not build_wall_lists(tr[0], walls, prm.inv_bin, prm.wall_reach, wall_items,
-                                wall_count):
+        wall_start, wall_i, wall_item = wall_list
+        if not build_wall_items(tr[0], walls, prm.inv_bin, prm.wall_reach, wall_start, wall_i,
+                                wall_item):
             return False
     for i in range(tr.shape[1]):
         ref_pos[i, 0] = tr[0, i, 0]
@@ -142,10 +151,11 @@ def make_step_kernel(plan):
     LISTS = PAIRS or WALLS  # neighbour structures with the skin rebuild rule
 
     @kernel
-    def run_steps(nsteps, step0, tr, rot, anchor, image, rolling, slip_u, scratch,
-                  nbr, nbr_count, nbr_start, wall_items, wall_count, ref_pos, stale, builds,
-                  walls, wall_since, pair_events, n_pair_events, wall_events, n_wall_events,
-                  samples, n_samples, sample_every, prm, drive):
+    def run_steps(nsteps, step0, tr, rot, anchor, image, rolling, slip_u, scratch, touched,
+                  pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since,
+                  wall_start, wall_i, wall_item, ref_pos, stale, builds, walls, wall_since,
+                  pair_events, n_pair_events, wall_events, n_wall_events, samples, n_samples,
+                  sample_every, prm, drive):
         """Advance from step ``step0``. Returns (status, steps done, particle, value).
         After every step that is a multiple of ``sample_every`` a sample is written (see
         :func:`write_sample`).
@@ -153,7 +163,11 @@ def make_step_kernel(plan):
         as an integrator needs before its first step.
 
         scratch: (4, n, 2) work arrays: evaluated velocities, spins, forces (then
-        accelerations), angular accelerations. anchor: (n, 2) [rad], see ``base.slave_spin``.
+        accelerations), angular accelerations. touched: (n,) bool work array, all False
+        between calls. anchor: (n, 2) [rad], see ``base.slave_spin``. pair_* , spare_*,
+        wall_start, wall_i, wall_item, ref_pos, stale, builds: the arrays of
+        ``neighbours.NeighbourList``. pair_events must have room for pair_j.shape[0] events (one per listed pair and step),
+        wall_events for n, or the call returns EVENTS_FULL at once.
         """
         n = tr.shape[1]
         m = 2 * n
@@ -164,7 +178,9 @@ def make_step_kernel(plan):
         force = scratch[2]
         alpha = scratch[3]
         spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since)
-        lists = (nbr, nbr_count, nbr_start, wall_items, wall_count)
+        lists = (pair_start, pair_i, pair_j, pair_since, wall_start, wall_i, wall_item, touched)
+        pairs = (pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since)
+        wall_list = (wall_start, wall_i, wall_item)
         events = (pair_events, n_pair_events, wall_events, n_wall_events)
         # flat (K, 2n) / (2n,) views for the vectorised integrator loops
         tr_f = tr.reshape((tr.shape[0], m))
@@ -176,9 +192,8 @@ def make_step_kernel(plan):
         work = (x_ev, v_ev, w_ev, force, alpha)
         if nsteps == 0:
             if LISTS and stale[0]:
-                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, nbr,
-                                     nbr_count, nbr_start, walls, wall_items, wall_count,
-                                     ref_pos):
+                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs,
+                                     walls, wall_list, ref_pos):
                     return NEIGHBOURS_FULL, 0, -1, 0.0
                 stale[0] = False
                 builds[0] += 1
@@ -200,14 +215,13 @@ def make_step_kernel(plan):
             if n_samples[0] >= samples.shape[0]:
                 return EVENTS_FULL, s, -1, 0.0
             if OBSERVE:
-                if PAIRS and pair_events.shape[0] - n_pair_events[0] < n * nbr.shape[1]:
+                if PAIRS and pair_events.shape[0] - n_pair_events[0] < pair_j.shape[0]:
                     return EVENTS_FULL, s, -1, 0.0
                 if WALLS and wall_events.shape[0] - n_wall_events[0] < n:
                     return EVENTS_FULL, s, -1, 0.0
             if LISTS and stale[0]:
-                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, nbr,
-                                     nbr_count, nbr_start, walls, wall_items, wall_count,
-                                     ref_pos):
+                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs,
+                                     walls, wall_list, ref_pos):
                     return NEIGHBOURS_FULL, s, -1, 0.0
                 stale[0] = False
                 builds[0] += 1

@@ -1,6 +1,9 @@
-"""Sphere-wall loop: segments and vertices of the wall polylines, looked up by side and y bin."""
+"""Sphere-wall loop over a flat list of (sphere, wall segment or vertex) items, looked up by side
+and y bin."""
 import math
 from collections import namedtuple
+
+import numpy as np
 
 from ..jit import inline_kernel
 from .contact import hertz_force
@@ -8,7 +11,7 @@ from .contact import hertz_force
 WallArrays = namedtuple("WallArrays", [
     "seg_a", "seg_e", "seg_n", "seg_len", "vert_p", "vert_e1", "vert_e2",
     "seg_start", "seg_items", "vert_start", "vert_items", "x_near"])
-WallArrays.__doc__ = """Walls laid out for :func:`wall_forces`.
+WallArrays.__doc__ = """Walls laid out for :func:`wall_item_forces`.
 
 seg_a: (m, 2) [m] segment starts; seg_e, seg_n: (m, 2) unit direction and normal; seg_len: (m,)
 [m]; vert_p: (k, 2) [m] interior polyline vertices; vert_e1, vert_e2: (k, 2) unit directions from
@@ -18,22 +21,24 @@ x_near: (2 nbins,) [m] no listed wall point of a slot has |x| below it."""
 
 
 @inline_kernel
-def build_wall_lists(pos, walls, inv_bin, reach, items, count):
-    """For each sphere, the wall segments (item s) and vertices (item -1 - v) within ``reach``
-    [m] of its centre, from its slot's lists: items (n, maxw) int64, count (n,) int64.
-    Returns False if some sphere has more than maxw items."""
+def build_wall_items(pos, walls, inv_bin, reach, start, wall_i, wall_item):
+    """The wall segments (item s) and vertices (item -1 - v) within ``reach`` [m] of each
+    sphere's centre, from its slot's lists, written sphere by sphere into a flat list: entries
+    start[i] to start[i + 1] - 1 of wall_i (cap,) int64 (= i) and wall_item (cap,) int64 belong
+    to sphere i; start (n + 1,) int64. Returns False if more than cap items were found (the
+    list is then empty)."""
     n = pos.shape[0]
-    maxw = items.shape[1]
+    cap = wall_i.shape[0]
     nbins = walls.x_near.shape[0] // 2
     reach2 = reach * reach
-    ok = True
+    c = 0
     for i in range(n):
+        start[i] = c
         px = pos[i, 0]
         py = pos[i, 1]
         b = min(max(int(py * inv_bin), 0), nbins - 1)
         if px < 0.0:
             b += nbins
-        c = 0
         if abs(px) + reach > walls.x_near[b]:
             for q in range(walls.seg_start[b], walls.seg_start[b + 1]):
                 s = walls.seg_items[q]
@@ -44,99 +49,144 @@ def build_wall_lists(pos, walls, inv_bin, reach, items, count):
                 dx = rx - t * walls.seg_e[s, 0]
                 dy = ry - t * walls.seg_e[s, 1]
                 if dx * dx + dy * dy < reach2:
-                    if c < maxw:
-                        items[i, c] = s
+                    if c < cap:
+                        wall_i[c] = i
+                        wall_item[c] = s
                     c += 1
             for q in range(walls.vert_start[b], walls.vert_start[b + 1]):
                 v = walls.vert_items[q]
                 dx = px - walls.vert_p[v, 0]
                 dy = py - walls.vert_p[v, 1]
                 if dx * dx + dy * dy < reach2:
-                    if c < maxw:
-                        items[i, c] = -1 - v
+                    if c < cap:
+                        wall_i[c] = i
+                        wall_item[c] = -1 - v
                     c += 1
-        if c > maxw:
-            ok = False
-        count[i] = min(c, maxw)
-    return ok
+    if c > cap:
+        start[n] = 0
+        return False
+    start[n] = c
+    return True
 
 
 @inline_kernel
-def wall_forces(pos, vel, force, walls, items, count, radius, k_n, gamma_m, inv_d,
-                track, wall_since, step, events, n_events):
-    """Add the wall forces to ``force`` (n, 2) [N], scanning each sphere's wall list
-    (:func:`build_wall_lists`).
+def wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k_n, gamma_m,
+                     inv_d, track, touched, wall_since, step, events, n_events):
+    """Add the wall forces to ``force`` (n, 2) [N], walking the flat wall list
+    (:func:`build_wall_items`: entries 0 to start[n] - 1) as one loop.
 
     A sphere feels a segment where its centre projects inside it, and a vertex only where it
     projects outside both segments meeting there, so a corner is never felt twice. With
-    ``track``, ``wall_since`` (n,) holds the step at which each sphere's wall contact began (-1:
-    none), and the end of a contact is written to ``events`` (cap, 5) as (i, first step in
-    contact, first step apart, vx, vy). Returns (largest overlap [m], its particle).
+    ``track``, ``touched`` (n,) bool is all False on entry (and left so), ``wall_since`` (n,)
+    holds the step at which each sphere's wall contact began (-1: none), and the end of a
+    contact is written to ``events`` (cap, 5) as (i, first step in contact, first step apart,
+    vx, vy). Returns (largest overlap [m], its particle).
     """
     n = pos.shape[0]
     r2 = radius * radius
     worst = 0.0
     worst_i = -1
-    for i in range(n):
-        touching = False
-        if count[i] > 0:
-            px = pos[i, 0]
-            py = pos[i, 1]
-            vx = vel[i, 0]
-            vy = vel[i, 1]
-            fx = 0.0
-            fy = 0.0
-            for q in range(count[i]):
-                s = items[i, q]
-                if s >= 0:
-                    rx = px - walls.seg_a[s, 0]
-                    ry = py - walls.seg_a[s, 1]
-                    h = rx * walls.seg_n[s, 0] + ry * walls.seg_n[s, 1]
-                    if h >= radius or h <= -radius:
-                        continue
-                    t = rx * walls.seg_e[s, 0] + ry * walls.seg_e[s, 1]
-                    if t <= 0.0 or t >= walls.seg_len[s]:
-                        continue
-                    dist = abs(h)
-                    sign = 1.0 if h > 0.0 else -1.0
-                    nx = sign * walls.seg_n[s, 0]
-                    ny = sign * walls.seg_n[s, 1]
-                else:
-                    v = -1 - s
-                    rx = px - walls.vert_p[v, 0]
-                    ry = py - walls.vert_p[v, 1]
-                    d2 = rx * rx + ry * ry
-                    if d2 >= r2 or d2 == 0.0:
-                        continue
-                    if (rx * walls.vert_e1[v, 0] + ry * walls.vert_e1[v, 1] > 0.0 or
-                            rx * walls.vert_e2[v, 0] + ry * walls.vert_e2[v, 1] > 0.0):
-                        continue
-                    dist = math.sqrt(d2)
-                    inv_dist = 1.0 / dist
-                    nx = rx * inv_dist
-                    ny = ry * inv_dist
-                overlap = radius - dist
-                f = hertz_force(overlap, -(vx * nx + vy * ny), k_n, gamma_m, inv_d)
-                fx += f * nx
-                fy += f * ny
-                touching = True
-                if overlap > worst:
-                    worst = overlap
-                    worst_i = i
-            force[i, 0] += fx
-            force[i, 1] += fy
+    for p in range(start[n]):
+        i = wall_i[p]
+        s = wall_item[p]
+        px = pos[i, 0]
+        py = pos[i, 1]
+        if s >= 0:
+            rx = px - walls.seg_a[s, 0]
+            ry = py - walls.seg_a[s, 1]
+            h = rx * walls.seg_n[s, 0] + ry * walls.seg_n[s, 1]
+            if h >= radius or h <= -radius:
+                continue
+            t = rx * walls.seg_e[s, 0] + ry * walls.seg_e[s, 1]
+            if t <= 0.0 or t >= walls.seg_len[s]:
+                continue
+            dist = abs(h)
+            sign = 1.0 if h > 0.0 else -1.0
+            nx = sign * walls.seg_n[s, 0]
+            ny = sign * walls.seg_n[s, 1]
+        else:
+            v = -1 - s
+            rx = px - walls.vert_p[v, 0]
+            ry = py - walls.vert_p[v, 1]
+            d2 = rx * rx + ry * ry
+            if d2 >= r2 or d2 == 0.0:
+                continue
+            if (rx * walls.vert_e1[v, 0] + ry * walls.vert_e1[v, 1] > 0.0 or
+                    rx * walls.vert_e2[v, 0] + ry * walls.vert_e2[v, 1] > 0.0):
+                continue
+            dist = math.sqrt(d2)
+            inv_dist = 1.0 / dist
+            nx = rx * inv_dist
+            ny = ry * inv_dist
+        overlap = radius - dist
+        f = hertz_force(overlap, -(vel[i, 0] * nx + vel[i, 1] * ny), k_n, gamma_m, inv_d)
+        force[i, 0] += f * nx
+        force[i, 1] += f * ny
         if track:
-            if touching:
-                if wall_since[i] < 0:
+            touched[i] = True
+        if overlap > worst:
+            worst = overlap
+            worst_i = i
+    if track:
+        for i in range(n):
+            if touched[i] != (wall_since[i] >= 0):  # a contact begins or ends: rare
+                if touched[i]:
                     wall_since[i] = step
-            elif wall_since[i] >= 0:
-                k = n_events[0]
-                if k < events.shape[0]:
-                    events[k, 0] = i
-                    events[k, 1] = wall_since[i]
-                    events[k, 2] = step
-                    events[k, 3] = vel[i, 0]
-                    events[k, 4] = vel[i, 1]
-                    n_events[0] = k + 1
-                wall_since[i] = -1
+                else:
+                    k = n_events[0]
+                    if k < events.shape[0]:
+                        events[k, 0] = i
+                        events[k, 1] = wall_since[i]
+                        events[k, 2] = step
+                        events[k, 3] = vel[i, 0]
+                        events[k, 4] = vel[i, 1]
+                        n_events[0] = k + 1
+                    wall_since[i] = -1
+            touched[i] = False
     return worst, worst_i
+
+
+# Per-sphere rows (items (n, maxw), count (n,)): the layout of tests and tools that predate
+# the flat list; thin adapters over the flat kernels above, not used by the step kernel.
+@inline_kernel
+def build_wall_lists(pos, walls, inv_bin, reach, items, count):
+    """:func:`build_wall_items` into rows: items[i, :count[i]]. Returns False if some sphere
+    has more than maxw items."""
+    n = pos.shape[0]
+    maxw = items.shape[1]
+    start = np.zeros(n + 1, np.int64)
+    cap = 4 * n + 64
+    while True:
+        wall_i = np.zeros(cap, np.int64)
+        wall_item = np.zeros(cap, np.int64)
+        if build_wall_items(pos, walls, inv_bin, reach, start, wall_i, wall_item):
+            break
+        cap *= 2
+    ok = True
+    for i in range(n):
+        c = start[i + 1] - start[i]
+        if c > maxw:
+            ok = False
+        count[i] = min(c, maxw)
+        for q in range(count[i]):
+            items[i, q] = wall_item[start[i] + q]
+    return ok
+
+
+@inline_kernel
+def wall_forces(pos, vel, force, walls, items, count, radius, k_n, gamma_m, inv_d, track,
+                wall_since, step, events, n_events):
+    """:func:`wall_item_forces` on per-sphere rows items[i, :count[i]]."""
+    n = pos.shape[0]
+    start = np.zeros(n + 1, np.int64)
+    for i in range(n):
+        start[i + 1] = start[i] + count[i]
+    wall_i = np.zeros(start[n], np.int64)
+    wall_item = np.zeros(start[n], np.int64)
+    for i in range(n):
+        for q in range(count[i]):
+            wall_i[start[i] + q] = i
+            wall_item[start[i] + q] = items[i, q]
+    touched = np.zeros(n, np.bool_)
+    return wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k_n,
+                            gamma_m, inv_d, track, touched, wall_since, step, events, n_events)
