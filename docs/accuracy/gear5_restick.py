@@ -1,0 +1,28 @@
+# Reproduction of an open finding of the accuracy study (see the README, Accuracy): run with
+#   .venv/bin/python docs/accuracy/gear5_restick.py
+"""gear5 does not re-stick a sliding sphere whose slip decays to zero (verlet does).
+Sphere 9 of a 30-sphere, 2-cell standard scene with random rolling starts (rng seed 1)."""
+import numpy as np
+from sawtooth_twin import Scene, Simulator
+from sawtooth_twin.reports.stability import standard_scene
+from sawtooth_twin.sweep import apply_changes
+R = 0.006
+base = apply_changes(standard_scene(), {"channel.cells": 2, "particles.fill": None,
+                                        "particles.count": 30, "particles.tracer_fraction": None})
+pos = Simulator(Scene.from_dict(base)).positions
+rng = np.random.default_rng(1)
+r, th = 0.2 * np.sqrt(rng.uniform(size=30)), rng.uniform(0, 2 * np.pi, 30)
+vel = np.stack([r * np.cos(th), r * np.sin(th)], 1)
+base = apply_changes(base, {"particles.count": None, "particles.positions": pos.tolist(),
+                            "particles.velocities": vel.tolist(),
+                            "particles.spins": np.stack([-vel[:, 1] / R, vel[:, 0] / R], 1).tolist()})
+for m, dt in (("gear5", 1e-6), ("gear5", 1e-7), ("gear5", 2.5e-8), ("verlet", 1e-6), ("verlet", 1e-7)):
+    s = Simulator(Scene.from_dict(apply_changes(base, {"integrator.method": m, "integrator.dt": dt})))
+    s.run(0.0144)
+    slips, rolled = [], False
+    for _ in range(round(0.0008 / dt / 10)):          # t = 0.0144 .. 0.0152 s
+        s.run_steps(10)
+        v, w = s.velocities[9], s.spins[9]
+        slips.append(np.hypot(v[0] - R * w[1], v[1] + R * w[0]))
+        rolled |= bool(s.state.rolling[9])
+    print(f"{m} dt={dt:g}: min slip {min(slips):.2g} m/s, rolled: {rolled}")
