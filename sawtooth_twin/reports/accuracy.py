@@ -892,11 +892,16 @@ def _annotate(ax, xs, ys, dts, colour) -> None:
                         fontsize=6, color=colour)
 
 
+def _series(rows: Sequence[Row], method: str, quantity: str) -> list[Row]:
+    """The finished rows of one integrator and quantity, in dt order."""
+    return sorted((r for r in rows if r.method == method and r.quantity == quantity and
+                   r.status == "ok"), key=lambda r: r.dt)
+
+
 def _panel_a(ax, rows: Sequence[Row]) -> None:
     for m in METHODS:
         for q, style in (("restitution", "o-"), ("duration", "s--")):
-            sel = sorted((r for r in rows if r.method == m and r.quantity == q and
-                          r.status == "ok"), key=lambda r: r.dt)
+            sel = _series(rows, m, q)
             if not sel:
                 continue
             xs, ys = [r.wall_time for r in sel], [r.error for r in sel]
@@ -912,8 +917,7 @@ def _panel_a(ax, rows: Sequence[Row]) -> None:
 def _panel_b(ax, rows: Sequence[Row]) -> None:
     for m in METHODS:
         for q, style in (("position", "o-"), ("position_own", "^:")):
-            sel = sorted((r for r in rows if r.method == m and r.quantity == q and
-                          r.status == "ok"), key=lambda r: r.dt)
+            sel = _series(rows, m, q)
             if not sel:
                 continue
             xs, ys = [r.wall_time for r in sel], [r.error for r in sel]
