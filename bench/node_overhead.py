@@ -5,7 +5,7 @@ Usage (from the repository root):
 
 Three variants advance the same standard scene by the same frames, alternating, K repeats,
 medians of the wall time per simulated second:
-  engine     Simulator.run_steps over the frame's steps, nothing else;
+  engine     Twin.advance(): Simulator.run_steps over the frame's steps, nothing else;
   node       TwinNode.step_frame(): the frame's arrays, the drift window, and publishing
              PoseArray, PointCloud2, Float64, /clock (and /diagnostics once a second);
   node+mcap  the same with the recording on.
@@ -53,8 +53,7 @@ def main() -> None:
 
     def run_engine() -> None:
         for _ in range(frames):
-            engine.sim.run_steps(engine.next_frame_step() - engine.sim.step_count)
-            engine._frame += 1
+            engine.advance()
 
     def run_node(node: TwinNode):
         def run() -> None:

@@ -37,8 +37,7 @@ def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, 
     times, values, commands = [], [], []
     with open(mcap, "rb") as fh:
         reader = make_reader(fh, decoder_factories=[DecoderFactory()])
-        for _, channel, message, msg in reader.iter_decoded_messages(
-                topics=None, log_time_order=True):
+        for _, channel, message, msg in reader.iter_decoded_messages(log_time_order=True):
             if channel.topic.endswith("/drift_speed"):
                 times.append(message.log_time * 1e-9)
                 values.append(msg.data)

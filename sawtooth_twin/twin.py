@@ -141,8 +141,13 @@ class Twin:
 
     # ------------------------------------------------------------------ running
     def advance_frame(self) -> Frame:
-        """Run to the end of the next frame and return it. SimulationUnstable marks the twin
-        unstable (the simulator keeps its last good state) until :meth:`reset`."""
+        """Run to the end of the next frame and return it (see :meth:`advance`)."""
+        self.advance()
+        return self.frame()
+
+    def advance(self) -> None:
+        """Run to the end of the next frame. SimulationUnstable marks the twin unstable (the
+        simulator keeps its last good state) until :meth:`reset`."""
         if self.unstable is not None:
             raise SimulationUnstable(f"the twin is stopped: {self.unstable}; reset it")
         try:
@@ -151,7 +156,6 @@ class Twin:
             self.unstable = str(exc)
             raise
         self._frame += 1
-        return self.frame()
 
     def frame(self) -> Frame:
         """The current state as a Frame."""

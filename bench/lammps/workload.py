@@ -27,6 +27,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from sawtooth_twin.scene import Particles
+
 # A lattice site is this much more than one diameter from its neighbours: the start is
 # overlap-free with room for round-off in both codes.
 _SITE_GAP = 1.002
@@ -75,12 +77,16 @@ class Workload:
     # ------------------------------------------------------------------ derived quantities
     @property
     def diameter(self) -> float:
-        return 2.0 * self.radius
+        return self._particles.diameter
 
     @property
     def mass(self) -> float:
-        """[kg] of a (3-D) sphere, as in the engine."""
-        return self.density * 4.0 / 3.0 * math.pi * self.radius ** 3
+        """[kg] of a (3-D) sphere: the engine's own formula."""
+        return self._particles.mass
+
+    @property
+    def _particles(self) -> Particles:
+        return Particles(radius=self.radius, density=self.density)
 
     @property
     def length(self) -> float:
