@@ -238,7 +238,10 @@ def test_twin_and_commander_programs_over_the_graph(context, tmp_path):
     assert twin.returncode == 0, out
     assert "duration 4 s reached" in out
     stamps = [ma.nanoseconds(p.header.stamp) for p in probe.poses]
-    assert len(stamps) >= 40 and set(np.diff(stamps)) == {50_000_000}
+    # on the 20 Hz grid of simulated time; best-effort QoS may drop a frame now and then
+    gaps = np.diff(stamps)
+    assert len(stamps) >= 40 and np.all(gaps > 0) and np.all(gaps % 50_000_000 == 0)
+    assert np.mean(gaps == 50_000_000) > 0.8
     c = reproduce(mcap)
     assert c.frames == 80 and c.commands >= 2 and c.max_difference == 0.0
     with open(mcap, "rb") as fh:
