@@ -2,19 +2,23 @@
 packing of one cell holds the paper's maximum filling of 21 spheres (PHYSICS.md, "Geometry").
 
 R = 6 mm, beta = 72 deg, alpha = 0, shift 0. The count is the one ``sawtooth_twin.packing``
-finds (the engine's ``max_per_cell``). w = 16 mm is kept if some depth gives 21; otherwise the
-width is scanned too (15-20 mm, the passage must stay wider than a sphere).
+finds (the engine's ``max_per_cell``). Packing fixes the depth for a given passage width, not the
+width: each width in ``--widths`` (15-20 mm: the passage must stay wider than a sphere) gets its
+own depth. Which width the standard scene uses is decided by the dynamics (config/sweeps/
+calibrate_width.yaml: the dilute drift, see docs/reproduction/README.md); ``--standard`` names
+it for the plot.
 
 1. coarse scan of the depth (1 mm steps), 2. fine scan (0.1 mm) across the depths that give 21,
 with the largest radius at which 21 and 22 spheres fit (how much room 21 has, how far 22 is
 from fitting), 3. choose the depth that maximises the smaller of the two margins (ties: the
 larger sum).
 
-Run from the repository root:  python bench/calibrate_geometry.py
+Run from the repository root:  python bench/calibrate_geometry.py --widths 16 18 20 --standard 20
 Writes docs/geometry/calibration.csv and docs/geometry/packing.png.
 """
 from __future__ import annotations
 
+import argparse
 import csv
 import math
 import sys
@@ -38,8 +42,6 @@ from sawtooth_twin.scene import Channel  # noqa: E402
 R = 6e-3  # [m]
 BETA = math.radians(72.0)
 TARGET = 21
-W_PREFERRED = 16e-3  # [m]
-W_FALLBACK = (15e-3, 17e-3, 18e-3, 19e-3, 20e-3)  # [m], only if no depth gives 21 at 16 mm
 COARSE_DEPTHS = np.arange(22.0, 30.5, 1.0) * 1e-3  # [m]
 FINE_STEP = 0.1e-3  # [m]
 MARGIN_RESTARTS = 16  # restarts for the max-radius diagnostics
@@ -131,7 +133,11 @@ def plot(w: float, h: float, sites: np.ndarray, rows: list[dict]) -> None:
                       if r["passage_width_mm"] == wmm})
         bx.plot([p[0] for p in pts], [p[1] for p in pts], "o-", ms=3, label=f"w = {wmm:g} mm")
     bx.axhline(TARGET, color="tab:red", ls=":", lw=1, label=f"paper: {TARGET}")
-    bx.axvline(h * 1e3, color="tab:green", ls="--", lw=1, label=f"chosen h = {h * 1e3:.1f} mm")
+    for r in rows:
+        if r["chosen"]:
+            bx.plot(r["depth_mm"], r["max_per_cell"], "*", ms=12, color="tab:green")
+    bx.axvline(h * 1e3, color="tab:green", ls="--", lw=1,
+               label=f"standard: w = {w * 1e3:g} mm, h = {h * 1e3:.1f} mm (stars: each width's)")
     bx.set_xlabel("tooth depth h [mm]")
     bx.set_ylabel("max spheres per cell (packer)")
     bx.grid(alpha=0.3)
@@ -141,25 +147,36 @@ def plot(w: float, h: float, sites: np.ndarray, rows: list[dict]) -> None:
     plt.close(fig)
 
 
+def margins(r: dict) -> tuple[float, float]:
+    """(the smaller, the sum) of the room for 21 and the distance of 22 from fitting."""
+    m21, m22 = r["rmax_n_over_R"] - 1.0, 1.0 - r["rmax_n_plus_1_over_R"]
+    return round(min(m21, m22), 4), round(m21 + m22, 4)
+
+
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--widths", nargs="+", type=float, default=[16.0, 18.0, 20.0],
+                    help="passage widths to calibrate a depth for [mm]")
+    ap.add_argument("--standard", type=float, default=20.0,
+                    help="the width the standard scene uses, for the plot [mm]")
+    args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     rows: list[dict] = []
     t0 = time.perf_counter()
-    candidates = scan_width(W_PREFERRED, rows)
-    for w in W_FALLBACK:
-        if candidates:
-            break
-        candidates = scan_width(w, rows)
-    if not candidates:
-        raise SystemExit(f"no scanned (w, h) gives {TARGET} spheres per cell")
-    # The most robust depth: the smaller of the two margins (room for 21, distance of 22 from
-    # fitting) as large as possible; ties go to the larger total margin.
-    def margins(r: dict) -> tuple[float, float]:
-        m21, m22 = r["rmax_n_over_R"] - 1.0, 1.0 - r["rmax_n_plus_1_over_R"]
-        return round(min(m21, m22), 4), round(m21 + m22, 4)
-
-    best = max(candidates, key=margins)
-    best["chosen"] = 1
+    chosen = {}
+    for wmm in args.widths:
+        candidates = scan_width(wmm * 1e-3, rows)
+        if not candidates:
+            print(f"w = {wmm:g} mm: no depth gives {TARGET} spheres per cell")
+            continue
+        # The most robust depth: the smaller of the two margins as large as possible; ties go
+        # to the larger total margin.
+        best = max(candidates, key=margins)
+        best["chosen"] = 1
+        chosen[wmm] = best
+    if args.standard not in chosen:
+        raise SystemExit(f"no depth gives {TARGET} spheres per cell at w = {args.standard:g} mm")
+    best = chosen[args.standard]
     w, h = best["passage_width_mm"] * 1e-3, best["depth_mm"] * 1e-3
     sites, dt = pack(channel(w, h))
 
@@ -176,7 +193,9 @@ def main() -> None:
         print(f"{r['stage']:6s} {r['passage_width_mm']:7.1f} {r['depth_mm']:7.2f} "
               f"{r['cell_length_mm']:7.2f} {r['max_per_cell']:8d} {r['rmax_n_over_R']:9.4f} "
               f"{r['rmax_n_plus_1_over_R']:11.4f}{'   <- chosen' if r['chosen'] else ''}")
-    print(f"\nchosen: passage_width = {w * 1e3:.1f} mm, depth = {h * 1e3:.1f} mm, "
+    for wmm, r in chosen.items():
+        print(f"w = {wmm:g} mm: depth {r['depth_mm']:g} mm (margins {margins(r)})")
+    print(f"\nstandard: passage_width = {w * 1e3:.1f} mm, depth = {h * 1e3:.1f} mm, "
           f"L = {channel(w, h).cell_length * 1e3:.2f} mm -> {len(sites)} spheres per cell "
           f"(packing {dt:.2f} s; 21 fits up to R x {best['rmax_n_over_R']:.4f}, 22 only up to "
           f"R x {best['rmax_n_plus_1_over_R']:.4f})")

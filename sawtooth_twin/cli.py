@@ -123,6 +123,25 @@ def _add_sweep(sub) -> None:
     swp.set_defaults(func=run)
 
 
+def _add_figures(sub) -> None:
+    """The ``figures`` subcommand: the paper's figures from the sweep CSVs (runs nothing)."""
+
+    def run(args: argparse.Namespace) -> int:
+        from .reports.paper import command
+
+        return command(args)
+
+    fig = sub.add_parser("figures", help="draw the paper's figures from the sweep CSVs "
+                                         "(config/sweeps/fig*.yaml) and write summary.md")
+    fig.add_argument("--data", default="docs/reproduction",
+                     help="folder with <spec>.csv (default: docs/reproduction)")
+    fig.add_argument("--out", help="folder for the PNGs and summary.md (default: --data)")
+    fig.add_argument("--only", nargs="+", metavar="FIGURE",
+                     help="only these: fig2 fig4 fig5 fig6 fig7 fig8 undamped calibrate_width "
+                          "fig2_cells integrator_check")
+    fig.set_defaults(func=run)
+
+
 def _add_stability(sub) -> None:
     """The ``stability`` subcommand: the table of hard cases, each in a guarded process."""
 
@@ -216,6 +235,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.set_defaults(func=_simulate)
     _add_replay(sub)
     _add_sweep(sub)
+    _add_figures(sub)
     _add_stability(sub)
     _add_accuracy(sub)
     _add_node(sub)

@@ -47,13 +47,16 @@ class Particles:
     """Equal spheres. ``count`` is always resolved; explicit initial state is optional.
 
     radius [m], density [kg/m^3], tracer_fraction [-]; positions, velocities: (n, 2) [m], [m/s];
-    spins: (n, 2) [rad/s] (horizontal components w_x, w_y).
+    spins: (n, 2) [rad/s] (horizontal components w_x, w_y). initial_speed [m/s]: without explicit
+    velocities, every sphere starts rolling at this speed in a seeded random direction (0: at
+    rest; spheres at rest away from every wall never move on a plate that they roll on).
     """
     radius: float
     density: float
     count: int | None = None
     fill: float | None = None
     tracer_fraction: float = 0.0
+    initial_speed: float = 0.0
     positions: np.ndarray | None = field(default=None, compare=False)
     velocities: np.ndarray | None = field(default=None, compare=False)
     spins: np.ndarray | None = field(default=None, compare=False)
@@ -244,18 +247,22 @@ def _parse_scene(data: Mapping[str, Any]) -> Scene:
         raise SceneError("scene.particles is missing: radius, density and fill, count or positions")
     p = _check_keys(data["particles"], "particles",
                     ("radius", "density", "fill", "count", "tracer_fraction",
-                     "positions", "velocities", "spins"))
+                     "initial_speed", "positions", "velocities", "spins"))
     given = [k for k in ("fill", "count", "positions") if k in p]
     if len(given) != 1:
         raise SceneError("particles: give exactly one of fill, count or positions "
                          f"(got {', '.join(given) or 'none'})")
     positions = _array(p, "positions", "particles")
+    if "initial_speed" in p and ("velocities" in p or "spins" in p):
+        raise SceneError("particles: give either initial_speed or explicit velocities/spins, "
+                         "not both")
     particles = Particles(
         radius=_number(p, "radius", "particles", lo=0.0, lo_open=True),
         density=_number(p, "density", "particles", lo=0.0, lo_open=True),
         fill=_number(p, "fill", "particles", lo=0.0, hi=1.0, lo_open=True, required=False),
         count=_integer(p, "count", "particles", lo=1),
         tracer_fraction=_number(p, "tracer_fraction", "particles", lo=0.0, hi=1.0, default=0.0),
+        initial_speed=_number(p, "initial_speed", "particles", lo=0.0, default=0.0),
         positions=positions,
         velocities=_array(p, "velocities", "particles"),
         spins=_array(p, "spins", "particles"),

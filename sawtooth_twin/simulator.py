@@ -47,6 +47,13 @@ def initial_positions(scene: Scene, geom: ChannelGeometry | None,
     return sites[np.sort(rng.choice(len(sites), size=p.count, replace=False))]
 
 
+def rolling_start(speed: float, radius: float, angles: np.ndarray) -> tuple:
+    """Velocities (n, 2) [m/s] of ``speed`` along ``angles`` [rad] and the spins (n, 2) [rad/s]
+    that make them roll (contact point at rest: v_x = R w_y, v_y = -R w_x)."""
+    vel = speed * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    return vel, np.stack([-vel[:, 1], vel[:, 0]], axis=1) / radius
+
+
 class Simulator:
     """Runs a :class:`Scene`.
 
@@ -72,6 +79,8 @@ class Simulator:
         spin = p.spins.copy() if p.spins is not None else np.zeros((n, 2))
         self.tracers = np.zeros(n, dtype=bool)
         self.tracers[rng.permutation(n)[:round(p.tracer_fraction * n)]] = True
+        if p.initial_speed > 0.0:  # drawn last: scenes without it keep their seeded state
+            vel, spin = rolling_start(p.initial_speed, p.radius, rng.uniform(0, 2 * math.pi, n))
 
         depth = STACK_DEPTH[scene.integrator.method]
         trans = np.zeros((depth, n, 2))

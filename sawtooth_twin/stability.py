@@ -40,6 +40,7 @@ def reference_speed(scene: Scene) -> float:
     v = 0.1
     if scene.drive is not None:
         v += 2.0 * scene.drive.amplitude * 2.0 * math.pi * scene.drive.frequency
+    v += 2.0 * scene.particles.initial_speed
     if scene.particles.velocities is not None:
         vel = scene.particles.velocities
         v += 2.0 * float(max(math.hypot(*row) for row in vel))

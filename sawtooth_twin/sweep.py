@@ -42,6 +42,7 @@ drift_speed           mean v_y [m/s] after the warm-up (negative: towards -y, th
 drift_stderr          its standard error [m/s] (10 time blocks)
 wall_collisions       number of side-wall collisions after the warm-up
 gamma_over_90         fraction of their post-collision angles above 90 deg
+gamma_histogram       their counts in GAMMA_BINS (10 deg wide, 0 to 180 deg), a JSON list
 contact_count         number of finished sphere-sphere contacts after the warm-up
 contact_duration      their mean duration [s], and ``contact_duration_stderr`` [s]
 setup_time            wall time [s] to build the Simulator (compile or cache load included)
@@ -86,8 +87,9 @@ from .scene import YamlLoader as SceneLoader  # YAML 1.2 floats (1.0e4) exactly 
 from .simulator import Simulator
 
 OBSERVABLE_COLUMNS = ("spheres", "method", "dt", "sim_time", "laps", "stop", "drift_speed",
-                      "drift_stderr", "wall_collisions", "gamma_over_90", "contact_count",
-                      "contact_duration", "contact_duration_stderr", "setup_time", "wall_time")
+                      "drift_stderr", "wall_collisions", "gamma_over_90", "gamma_histogram",
+                      "contact_count", "contact_duration", "contact_duration_stderr", "setup_time", "wall_time")
+GAMMA_BINS = np.linspace(0.0, 180.0, 19)  # [deg]
 STATUSES = ("ok", "unstable", "scene_error", "error")
 _TOP_KEYS = ("name", "description", "scene", "set", "grid", "zip", "seeds", "run", "columns")
 _RUN_KEYS = ("duration", "laps", "max_duration", "warmup", "check_every")
@@ -462,6 +464,7 @@ def observe(sim: Simulator, warmup: float) -> dict[str, Any]:
     return {"drift_speed": drift.mean, "drift_stderr": drift.stderr,
             "wall_collisions": len(gamma),
             "gamma_over_90": float(np.mean(gamma > 90.0)) if len(gamma) else math.nan,
+            "gamma_histogram": np.histogram(gamma, GAMMA_BINS)[0].tolist(),
             "contact_count": contacts.n, "contact_duration": contacts.mean,
             "contact_duration_stderr": contacts.stderr}
 

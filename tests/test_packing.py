@@ -14,14 +14,16 @@ import pytest
 
 from sawtooth_twin import packing
 from sawtooth_twin.geometry import _build_walls, wall_clearance
-from sawtooth_twin.scene import Channel
+from sawtooth_twin.scene import Channel, Scene
+
+from conftest import ROOT
 
 R = 6e-3  # [m] the paper's spheres
 ROUND_OFF = 1e-12  # relative: exact lattice contacts are valid
 
-# The calibrated standard cell (bench/calibrate_geometry.py, docs/geometry/calibration.csv).
-STANDARD = Channel(shape="sawtooth", cells=10, passage_width=16e-3, depth=25.4e-3, alpha=0.0,
-                   beta=math.radians(72.0), shift=0.0)
+# The calibrated standard cell (bench/calibrate_geometry.py, docs/geometry/calibration.csv),
+# as the standard scene has it.
+STANDARD = Scene.from_yaml(ROOT / "config" / "scenes" / "standard.yaml").channel
 
 
 def clearance_fn(ch: Channel):
@@ -69,7 +71,7 @@ def test_standard_cell_holds_21(standard_sites):
 
 def test_standard_cell_is_not_borderline():
     """21 fits with room to spare and 22 is clearly too many (calibration: 21 fits up to
-    1.020 R, 22 only up to 0.988 R), so small changes of the method keep the count."""
+    1.013 R, 22 only up to 0.985 R), so small changes of the method keep the count."""
     assert packing.max_radius(STANDARD, R, 21, restarts=4) > 1.005 * R
     assert packing.max_radius(STANDARD, R, 22, restarts=4) < 0.995 * R
 

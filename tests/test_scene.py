@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from sawtooth_twin import Scene, SceneError
+from sawtooth_twin import Scene, SceneError, Simulator
 
 from conftest import ROOT, R, scene_dict
 
@@ -76,6 +76,9 @@ def test_absent_blocks_are_none():
      ["velocities", "2 rows"]),
     ({"particles": {"positions": [[0, 0]]}, "channel": {**CHANNEL, "alpha_deg": 80.0}},
      ["alpha_deg"]),
+    ({"particles": {"positions": [[0, 0]], "initial_speed": -0.1}}, ["initial_speed"]),
+    ({"particles": {"positions": [[0, 0]], "initial_speed": 0.1, "velocities": [[1, 0]]}},
+     ["initial_speed", "not both"]),
 ])
 def test_bad_input_names_key_and_range(blocks, words):
     with pytest.raises(SceneError) as err:
@@ -101,3 +104,24 @@ def test_fill_places_up_to_full_packing():
 def test_missing_file_is_a_scene_error(tmp_path):
     with pytest.raises(SceneError, match="cannot read"):
         Scene.from_yaml(tmp_path / "nope.yaml")
+
+
+def test_initial_speed_starts_every_sphere_rolling_in_a_seeded_direction():
+    blocks = dict(particles={"fill": 0.5}, contacts=CONTACTS, channel=CHANNEL,
+                  base={"mu_s": 0.5, "mu_d": 0.4})
+    at_rest = Simulator(Scene.from_dict(scene_dict(**blocks)))
+    blocks["particles"] = {"fill": 0.5, "initial_speed": 0.05}
+    moving = Simulator(Scene.from_dict(scene_dict(**blocks)))
+    # the same places and tracers as without it: the directions are drawn last
+    np.testing.assert_array_equal(moving.positions, at_rest.positions)
+    np.testing.assert_array_equal(moving.tracers, at_rest.tracers)
+    v, w = moving.velocities, moving.spins
+    np.testing.assert_allclose(np.hypot(v[:, 0], v[:, 1]), 0.05, rtol=1e-12)
+    # rolling: the contact point v + R w x (-z) = (v_x - R w_y, v_y + R w_x) is at rest
+    np.testing.assert_allclose(v[:, 0] - R * w[:, 1], 0.0, atol=1e-15)
+    np.testing.assert_allclose(v[:, 1] + R * w[:, 0], 0.0, atol=1e-15)
+    angles = np.arctan2(v[:, 1], v[:, 0])
+    assert np.ptp(angles) > 3.0  # spread over the circle, not one direction
+    blocks["seed"] = 1
+    other = Simulator(Scene.from_dict(scene_dict(**blocks)))
+    assert not np.allclose(other.velocities, v)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import json
 import math
 
 import numpy as np
@@ -64,6 +65,9 @@ def expected_observables(sim: Simulator, y0: np.ndarray, warmup: float) -> dict:
             "wall_collisions": len(gamma),
             "gamma_over_90": float(np.count_nonzero(gamma > 90) / len(gamma)) if len(gamma)
             else math.nan,
+            # 10-degree bins by integer division; 180 deg itself in the last bin
+            "gamma_histogram": np.bincount(np.minimum(gamma // 10, 17).astype(int),
+                                           minlength=18).tolist(),
             "contact_count": len(dur), "contact_duration": float(np.mean(dur)) if len(dur)
             else math.nan,
             "contact_duration_stderr": float(np.std(dur, ddof=1) / math.sqrt(len(dur)))
@@ -75,6 +79,7 @@ def check_row(row: dict, want: dict) -> None:
         assert same(float(row[col]), want[col]), (col, row[col], want[col])
     for col in INT_COLUMNS:
         assert int(row[col]) == want[col], col
+    assert json.loads(row["gamma_histogram"]) == want["gamma_histogram"]
 
 
 # ----------------------------------------------------------------------------- the spec

@@ -1,7 +1,9 @@
 # The paper's standard setup (Mobarakabadi et al., Table I and Sec. II-III), SI units.
-# Geometry: the paper's dimension figure is missing; passage_width and depth are calibrated so
-# that a dense packing of one cell holds 21 spheres, the paper's maximum filling
-# (see docs/geometry/ and bench/calibrate_geometry.py).
+# Geometry: the paper's dimension figure is missing. A dense packing of one cell must hold 21
+# spheres, the paper's maximum filling (bench/calibrate_geometry.py, docs/geometry/): that ties
+# the depth to the passage width. The width, 20 mm, is the one at which the dilute regime drifts
+# as in the paper; at 16 mm (depth 25.4 mm) a few spheres lock into a periodic orbit at the wall
+# and stop (config/sweeps/calibrate_width.yaml, docs/reproduction/README.md).
 seed: 0
 particles: {radius: 0.006, density: 7870.0, fill: 0.6, tracer_fraction: 0.1}
 contacts:
@@ -12,8 +14,8 @@ drive: {amplitude: 0.0075, frequency: 5.0}
 channel:
   shape: sawtooth
   cells: 10
-  passage_width: 0.016
-  depth: 0.0254
+  passage_width: 0.020
+  depth: 0.0237
   alpha_deg: 0.0
   beta_deg: 72.0
   shift: 0.0

@@ -1,0 +1,21 @@
+# Fig 2 in the first calibrated cell (w = 16 mm, h = 25.4 mm; the standard scene's until the
+# dilute regime showed it stops there), kept to show that: drift speed against phi/phi_c at
+# A = 7.5 mm, f = 5 Hz.
+# phi/phi_c = spheres per cell / 21, so the grid is the sphere count of the 10-cell channel
+# (210 = full packing): 19 fills from 1/210 = 0.005 to 1, four seeds each. Every run goes
+# until the average sphere has done four laps, as the paper's runs, or 600 s at most.
+#   sawtooth-twin sweep fig2_w16 --out docs/reproduction/fig2_w16.csv
+name: fig2_w16
+description: drift speed against fill in the w = 16 mm cell, A = 7.5 mm, f = 5 Hz
+scene: standard
+set:
+  channel.passage_width: 0.016
+  channel.depth: 0.0254
+  particles.fill: null
+  particles.initial_speed: 0.1      # spheres start rolling in random directions (see README)
+  integrator.method: verlet         # docs/accuracy: drift within 2 % of gear5 at 1e-5 s
+  integrator.dt: 2.0e-4
+grid:
+  particles.count: [1, 2, 3, 5, 8, 12, 17, 25, 36, 50, 70, 90, 110, 126, 145, 165, 185, 200, 210]
+seeds: 4
+run: {laps: 4, max_duration: 600.0, check_every: 5.0, warmup: 10.0}

@@ -1,0 +1,569 @@
+"""The paper's figures from sweep CSVs: ``sawtooth-twin figures``.
+
+Each figure has a sweep spec in ``config/sweeps`` (``fig2``, ``fig4``, ...) whose CSV the
+``sweep`` command writes. This module joins every CSV row with its run's scene (by ``run_id``,
+through the spec), pools the seeds of each grid point, draws one PNG per figure and writes
+``summary.md``: the numbers the paper quotes beside the twin's. It runs nothing: a missing CSV
+is reported and its figure skipped.
+
+Conventions: ``drift`` is the paper's transport speed, -<v_y> [m/s] (positive: towards -y, the
+paper's drift direction). phi/phi_c = spheres / the channel's capacity (21 per cell for the
+standard geometry). A pooled value is the mean over seeds with the standard error across seeds
+(the run's own block error when one seed ran).
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from ..errors import SceneError
+from ..geometry import channel_geometry
+from ..scene import Scene
+from ..sweep import GAMMA_BINS, find_spec, load_spec, read_rows
+
+DILUTE_END = 0.08  # the paper's regime borders in phi/phi_c
+JAMMING_START = 0.6
+FIGURES = ("fig2", "fig4", "fig5", "fig6", "fig7", "fig8", "undamped", "calibrate_width",
+           "fig2_cells", "integrator_check")
+# The numbers the paper states in its text (its figures themselves are not in the source).
+PAPER = {
+    "cooperative_exponent": 0.6, "cooperative_exponent_error": 0.05, "maximum_at": 0.6,
+    "gamma_over_90": {0.047: "> 60 %", 0.476: "58 %", 0.857: "49 %"},
+    "shift_gain": 10.0, "jamming_duration_ratio": 2.0,
+}
+
+
+@dataclass(frozen=True)
+class Run:
+    """One ok CSV row with what its scene says: phi = spheres / capacity; passage width [m];
+    observed: simulated time after the warm-up [s]."""
+    values: dict
+    seed: int
+    row: dict
+    phi: float
+    passage_width: float
+    observed: float
+
+    def number(self, column: str) -> float:
+        text = self.row.get(column, "")
+        return float(text) if text not in ("", None) else math.nan
+
+
+@dataclass
+class Point:
+    """A grid point with its seeds pooled. drift, drift_se [m/s] (-v_y); contact_duration,
+    contact_duration_se [s]; gamma_over_90 [-] and its se; gamma_counts: summed histogram over
+    GAMMA_BINS; contact_count: finished collisions per seed; wall_rate: side-wall collisions per
+    sphere and simulated second after the warm-up; complete: runs that reached their laps (or duration); wall_time [s] summed."""
+    values: dict
+    phi: float
+    spheres: int
+    seeds: int
+    complete: int
+    drift: float
+    drift_se: float
+    contact_count: float
+    contact_duration: float
+    contact_duration_se: float
+    gamma_over_90: float
+    gamma_over_90_se: float
+    gamma_counts: np.ndarray = field(repr=False)
+    wall_rate: float
+    wall_time: float
+    passage_width: float
+
+
+def load_runs(spec_name: str, csv_path: str | Path) -> tuple[list[Run], int]:
+    """The ok rows of a sweep CSV joined with their scenes, and the number of rows that were
+    not ok. Rows whose run_id the spec does not produce (another spec, an integrator
+    override) are refused: a figure must come from its own spec."""
+    spec = load_spec(find_spec(spec_name))
+    rows = read_rows(csv_path)
+    tasks = {t.run_id: t for t in spec.tasks()}
+    for method, dt in {(r["method"], r["dt"]) for r in rows if r.get("method") and r.get("dt")}:
+        tasks.update((t.run_id, t) for t in spec.tasks({"method": method, "dt": float(dt)}))
+    runs, failed = [], 0
+    for r in rows:
+        if r["run_id"] not in tasks:
+            raise ValueError(f"{csv_path}: run {r['run_id']} is not a run of spec {spec_name}")
+        if r["status"] != "ok":
+            failed += 1
+            continue
+        t = tasks[r["run_id"]]
+        scene = Scene.from_dict(t.scene)
+        geom = channel_geometry(scene.channel, scene.particles.radius)
+        runs.append(Run(dict(t.values), t.seed, r, int(r["spheres"]) / geom.capacity,
+                        scene.channel.passage_width, float(r["sim_time"]) - t.length.warmup))
+    return runs, failed
+
+
+def _pooled(values: Sequence[float], own_se: Sequence[float]) -> tuple[float, float]:
+    """Mean over seeds and its standard error (the one run's own error for a single seed)."""
+    v = np.asarray([x for x in values if math.isfinite(x)], dtype=float)
+    if len(v) == 0:
+        return math.nan, math.nan
+    if len(v) == 1:
+        return float(v[0]), float(own_se[0]) if own_se else math.nan
+    return float(v.mean()), float(v.std(ddof=1) / math.sqrt(len(v)))
+
+
+def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
+    """One Point per distinct value of ``keys``, in the order of first appearance."""
+    groups: dict[tuple, list[Run]] = {}
+    for run in runs:
+        groups.setdefault(tuple(run.values[k] for k in keys), []).append(run)
+    points = []
+    for key, group in groups.items():
+        drift, drift_se = _pooled([-r.number("drift_speed") for r in group],
+                                  [r.number("drift_stderr") for r in group])
+        dur, dur_se = _pooled([r.number("contact_duration") for r in group],
+                              [r.number("contact_duration_stderr") for r in group])
+        g90 = [r.number("gamma_over_90") for r in group]
+        gamma_over_90, g90_se = _pooled(g90, [math.nan] * len(group))
+        counts = np.sum([json.loads(r.row["gamma_histogram"]) for r in group], axis=0)
+        points.append(Point(
+            values=dict(zip(keys, key)), phi=float(np.mean([r.phi for r in group])),
+            spheres=int(group[0].row["spheres"]), seeds=len(group),
+            complete=sum(r.row["stop"] in ("laps", "duration") for r in group),
+            drift=drift, drift_se=drift_se,
+            contact_count=float(np.mean([r.number("contact_count") for r in group])),
+            contact_duration=dur, contact_duration_se=dur_se,
+            gamma_over_90=gamma_over_90, gamma_over_90_se=g90_se, gamma_counts=counts,
+            wall_rate=float(counts.sum() / sum(int(r.row["spheres"]) * r.observed
+                                               for r in group)),
+            wall_time=float(sum(r.number("wall_time") for r in group)),
+            passage_width=group[0].passage_width))
+    return points
+
+
+def power_law(x: Sequence[float], y: Sequence[float],
+              se: Sequence[float]) -> tuple[float, float, float]:
+    """Weighted least-squares fit of log y = log c + b log x: (b, its standard error, c).
+    Weights are 1 / (se / y)^2, the variance of log y; y must be positive."""
+    x, y, se = (np.asarray(a, dtype=float) for a in (x, y, se))
+    if len(x) < 3 or np.any(y <= 0):
+        return math.nan, math.nan, math.nan
+    w = (y / np.where(np.isfinite(se) & (se > 0), se, np.nanmedian(se))) ** 2
+    a = np.stack([np.ones_like(x), np.log(x)], axis=1)
+    cov = np.linalg.inv(a.T @ (a * w[:, None]))
+    coef = cov @ (a.T @ (w * np.log(y)))
+    resid = np.log(y) - a @ coef
+    # scale by the reduced chi^2 when the scatter exceeds the error bars
+    chi2 = float(np.sum(w * resid ** 2) / (len(x) - 2))
+    return float(coef[1]), float(math.sqrt(cov[1, 1] * max(1.0, chi2))), float(math.exp(coef[0]))
+
+
+# ----------------------------------------------------------------------------- figures
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    _plt().close(fig)
+    return path
+
+
+def _mm(v: float) -> str:
+    return f"{v * 1e3:.3g}" if math.isfinite(v) else "n/a"
+
+
+def _errorbar(ax, points: Sequence[Point], x: Callable[[Point], float], y: Callable[[Point], float],
+              se: Callable[[Point], float], *, label: str, scale: float = 1e3, **kw) -> None:
+    """One series; points whose runs did not all finish their laps get open markers."""
+    line = ax.errorbar([x(p) for p in points], [scale * y(p) for p in points],
+                       yerr=[scale * se(p) for p in points], capsize=2, label=label, **kw)
+    colour = line[0].get_color()
+    open_ = [p for p in points if p.complete < p.seeds]
+    if open_:
+        ax.plot([x(p) for p in open_], [scale * y(p) for p in open_], "o", mfc="white",
+                color=colour, zorder=5)
+
+
+def _regimes(ax) -> None:
+    for b in (DILUTE_END, JAMMING_START):
+        ax.axvline(b, ls="--", color="grey", lw=0.8)
+
+
+def figure2(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Drift speed against phi/phi_c: the three regimes, the cooperative exponent, the maximum."""
+    points = sorted(points, key=lambda p: p.phi)
+    coop = [p for p in points if DILUTE_END <= p.phi <= JAMMING_START and p.drift > 0]
+    b, b_se, c = power_law([p.phi for p in coop], [p.drift for p in coop],
+                           [p.drift_se for p in coop])
+    top = max(points, key=lambda p: p.drift)
+    dilute = [p for p in points if p.phi < DILUTE_END]
+    plt = _plt()
+    fig, (ax, lin) = plt.subplots(1, 2, figsize=(12, 4.8))
+    pos = [p for p in points if p.drift > 0]
+    _errorbar(ax, pos, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
+              label="twin (mean of seeds)", fmt="o-", ms=4)
+    if math.isfinite(b):
+        xs = np.array([DILUTE_END, JAMMING_START])
+        ax.plot(xs, 1e3 * c * xs ** b, "k-", lw=1, label=f"fit: exponent {b:.2f} ± {b_se:.2f}")
+        mid = math.sqrt(DILUTE_END * JAMMING_START)
+        ax.plot(xs, 1e3 * c * mid ** b * (xs / mid) ** 0.6, "r:", lw=1.5,
+                label="paper: exponent 0.6")
+    ax.set(xscale="log", yscale="log", xlabel="phi / phi_c", ylabel="drift speed -<v_y> [mm/s]",
+           title="Fig 2: drift speed against fill (5 Hz, 7.5 mm)")
+    _errorbar(lin, points, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
+              label="twin", fmt="o-", ms=4)
+    lin.axhline(0, color="k", lw=0.6)
+    lin.set(xscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
+            title="linear speed axis (sign visible)")
+    for a in (ax, lin):
+        _regimes(a)
+        a.grid(True, which="both", alpha=0.25)
+        a.legend(fontsize=8)
+    png = _save(fig, out / "fig2_drift_vs_fill.png")
+    lines = [
+        "## Fig 2: drift speed against phi/phi_c (A = 7.5 mm, f = 5 Hz)", "",
+        "| phi/phi_c | spheres | seeds | runs done 4 laps | -<v_y> [mm/s] | ± se |",
+        "|---|---|---|---|---|---|",
+        *[f"| {p.phi:.3g} | {p.spheres} | {p.seeds} | {p.complete} | {_mm(p.drift)} | "
+          f"{_mm(p.drift_se)} |" for p in points], "",
+        f"- cooperative regime ({DILUTE_END} to {JAMMING_START}, {len(coop)} fills): exponent "
+        f"**{b:.2f} ± {b_se:.2f}** (paper: 0.6 ± 0.05)",
+        f"- maximum at phi/phi_c = **{top.phi:.3g}** ({_mm(top.drift)} mm/s; paper: near 0.6)",
+        f"- dilute regime (below {DILUTE_END}): -<v_y> from {_mm(min(p.drift for p in dilute))} "
+        f"to {_mm(max(p.drift for p in dilute))} mm/s over {len(dilute)} fills" if dilute else
+        "- no dilute fills", ""]
+    return png, lines
+
+
+def figure8(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Mean sphere-sphere collision duration against phi/phi_c."""
+    points = sorted((p for p in points if math.isfinite(p.contact_duration)),
+                    key=lambda p: p.phi)
+    coop = [p.contact_duration for p in points if DILUTE_END <= p.phi < JAMMING_START]
+    jam = [p for p in points if p.phi >= JAMMING_START]
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    _errorbar(ax, points, lambda p: p.phi, lambda p: p.contact_duration,
+              lambda p: p.contact_duration_se, label="twin", fmt="o-", ms=4)
+    ax.set(xscale="log", xlabel="phi / phi_c", ylabel="mean collision duration [ms]",
+           title="Fig 8: sphere-sphere collision duration (5 Hz, 7.5 mm)")
+    _regimes(ax)
+    ax.grid(True, which="both", alpha=0.25)
+    png = _save(fig, out / "fig8_collision_duration.png")
+    base = float(np.mean(coop)) if coop else math.nan
+    peak = max(jam, key=lambda p: p.contact_duration) if jam else None
+    lines = [
+        "## Fig 8: mean collision duration against phi/phi_c", "",
+        "| phi/phi_c | collisions per seed | mean duration [ms] | ± se |", "|---|---|---|---|",
+        *[f"| {p.phi:.3g} | {p.contact_count:.4g} | {p.contact_duration * 1e3:.3g} | "
+          f"{p.contact_duration_se * 1e3:.2g} |" for p in points], "",
+        f"- mean over the cooperative fills: {base * 1e3:.3g} ms; largest in the jamming regime: "
+        + (f"{peak.contact_duration * 1e3:.3g} ms at {peak.phi:.3g}, **{peak.contact_duration / base:.2f}x** "
+           f"(paper: doubles)" if peak else "n/a"), ""]
+    return png, lines
+
+
+def figure4(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Drift speed against the short-face angle alpha (6.4 Hz)."""
+    points = sorted(points, key=lambda p: p.values["channel.alpha_deg"])
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    _errorbar(ax, points, lambda p: p.values["channel.alpha_deg"], lambda p: p.drift,
+              lambda p: p.drift_se, label="twin", fmt="o-", ms=4)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.axvline(72, ls="--", color="grey", lw=0.8)
+    ax.set(xlabel="alpha [deg] (72 = beta: symmetric teeth)", ylabel="-<v_y> [mm/s]",
+           title="Fig 4: drift speed against tooth asymmetry (6.4 Hz, 7.5 mm)")
+    ax.grid(True, alpha=0.25)
+    png = _save(fig, out / "fig4_drift_vs_alpha.png")
+    lines = ["## Fig 4: drift speed against alpha (A = 7.5 mm, f = 6.4 Hz)", "",
+             "| alpha [deg] | phi/phi_c | spheres | -<v_y> [mm/s] | ± se |", "|---|---|---|---|---|",
+             *[f"| {p.values['channel.alpha_deg']:g} | {p.phi:.3g} | {p.spheres} | "
+               f"{_mm(p.drift)} | {_mm(p.drift_se)} |" for p in points], ""]
+    return png, lines
+
+
+def figure5(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Distribution of the post-collision angle gamma, with the fraction above 90 deg."""
+    points = sorted(points, key=lambda p: p.phi)
+    centres = 0.5 * (GAMMA_BINS[1:] + GAMMA_BINS[:-1])
+    width = np.diff(GAMMA_BINS)
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    for p in points:
+        density = p.gamma_counts / (p.gamma_counts.sum() * width)
+        ax.step(centres, density, where="mid",
+                label=f"phi/phi_c = {p.phi:.3g}: {100 * p.gamma_over_90:.0f} % above 90 deg")
+    ax.axvline(90, ls="--", color="grey", lw=0.8)
+    ax.set(xlabel="gamma [deg] (> 90: moving with the drift)", ylabel="P(gamma) [1/deg]",
+           title="Fig 5: direction after side-wall collisions (6.4 Hz, 7.5 mm)", xlim=(0, 180))
+    ax.grid(True, alpha=0.25)
+    ax.legend(fontsize=8)
+    png = _save(fig, out / "fig5_gamma_distribution.png")
+    lines = ["## Fig 5: post-collision angle gamma (A = 7.5 mm, f = 6.4 Hz)", "",
+             "| phi/phi_c | spheres | wall collisions | above 90 deg | ± se (seeds) | paper |",
+             "|---|---|---|---|---|---|"]
+    for p in points:
+        paper = min(PAPER["gamma_over_90"].items(), key=lambda kv: abs(kv[0] - p.phi))[1]
+        lines.append(f"| {p.phi:.3g} | {p.spheres} | {int(p.gamma_counts.sum())} | "
+                     f"{100 * p.gamma_over_90:.1f} % | {100 * p.gamma_over_90_se:.1f} % | "
+                     f"{paper} |")
+    return png, lines + [""]
+
+
+def figure6(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Drift speed against amplitude for three fills, half the passage width marked."""
+    fills = sorted({p.values["particles.fill"] for p in points})
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    lines = ["## Fig 6: drift speed against amplitude (f = 5 Hz)", "",
+             "| phi/phi_c | A [mm] | -<v_y> [mm/s] | ± se | runs done 4 laps |",
+             "|---|---|---|---|---|"]
+    for fill in fills:
+        series = sorted((p for p in points if p.values["particles.fill"] == fill),
+                        key=lambda p: p.values["drive.amplitude"])
+        _errorbar(ax, series, lambda p: 1e3 * p.values["drive.amplitude"], lambda p: p.drift,
+                  lambda p: p.drift_se, label=f"phi/phi_c = {series[0].phi:.3g}", fmt="o-", ms=4)
+        lines += [f"| {p.phi:.3g} | {1e3 * p.values['drive.amplitude']:g} | {_mm(p.drift)} | "
+                  f"{_mm(p.drift_se)} | {p.complete}/{p.seeds} |" for p in series]
+        top = max(series, key=lambda p: p.drift)
+        lines.append(f"| | maximum at **{1e3 * top.values['drive.amplitude']:g} mm** | | | |")
+    half = 0.5 * points[0].passage_width * 1e3
+    ax.axvline(half, ls="--", color="grey", lw=0.8)
+    ax.annotate("half the passage width", (half, 0), textcoords="offset points", xytext=(3, 5),
+                fontsize=7, color="grey")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set(xlabel="amplitude A [mm]", ylabel="-<v_y> [mm/s]",
+           title="Fig 6: drift speed against amplitude (5 Hz)")
+    ax.grid(True, alpha=0.25)
+    ax.legend(fontsize=8)
+    return _save(fig, out / "fig6_drift_vs_amplitude.png"), lines + [
+        "", f"- half the passage width: {half:g} mm", ""]
+
+
+def figure7(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Drift speed against phi/phi_c for each wall shift d/L."""
+    shifts = sorted({p.values["channel.shift"] for p in points})
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    table = {}
+    for s in shifts:
+        series = sorted((p for p in points if p.values["channel.shift"] == s), key=lambda p: p.phi)
+        pos = [p for p in series if p.drift > 0]
+        _errorbar(ax, pos, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
+                  label=f"d/L = {s:g}", fmt="o-", ms=4)
+        table[s] = {p.values["particles.count"]: p for p in series}
+    ax.set(xscale="log", yscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
+           title="Fig 7: shifted side walls (5 Hz, 7.5 mm)")
+    _regimes(ax)
+    ax.grid(True, which="both", alpha=0.25)
+    ax.legend(fontsize=8)
+    png = _save(fig, out / "fig7_drift_vs_shift.png")
+    counts = sorted({c for t in table.values() for c in t})
+    lines = ["## Fig 7: drift speed against wall shift d/L (A = 7.5 mm, f = 5 Hz)", "",
+             "-<v_y> [mm/s] (± se) by sphere count and d/L; last column: d/L = "
+             f"{shifts[-1]:g} over d/L = {shifts[0]:g}", "",
+             "| spheres | " + " | ".join(f"d/L = {s:g}" for s in shifts) + " | gain |",
+             "|---|" + "---|" * (len(shifts) + 1)]
+    for c in counts:
+        cells = [f"{_mm(table[s][c].drift)} ± {_mm(table[s][c].drift_se)}" if c in table[s]
+                 else "" for s in shifts]
+        a, b = table[shifts[0]].get(c), table[shifts[-1]].get(c)
+        gain = f"{b.drift / a.drift:.3g}" if a and b and a.drift > 0 else "n/a"
+        lines.append(f"| {c} | " + " | ".join(cells) + f" | {gain} |")
+    exps = []
+    for s in shifts:
+        coop = [p for p in table[s].values() if p.drift > 0]
+        b, b_se, _ = power_law([p.phi for p in coop], [p.drift for p in coop],
+                               [p.drift_se for p in coop])
+        exps.append(f"d/L = {s:g}: {b:.2f} ± {b_se:.2f}")
+    return png, lines + ["", "- exponent of -<v_y> against phi/phi_c over all fills: "
+                         + "; ".join(exps), ""]
+
+
+def undamped(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Dilute drift with and without contact damping."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    lines = ["## Dilute regime without dissipation (A = 7.5 mm, f = 5 Hz, 300 s)", "",
+             "| spheres | phi/phi_c | damping | -<v_y> [mm/s] | ± se | wall collisions |",
+             "|---|---|---|---|---|---|"]
+    for damped in (True, False):
+        series = sorted((p for p in points if (p.values["contacts.wall.gamma_n"] > 0) == damped),
+                        key=lambda p: p.phi)
+        _errorbar(ax, series, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
+                  label="gamma_n, gamma_nw of Table I" if damped else "gamma_n = gamma_nw = 0",
+                  fmt="o-", ms=4)
+        lines += [f"| {p.spheres} | {p.phi:.3g} | {'Table I' if damped else 'none'} | "
+                  f"{_mm(p.drift)} | {_mm(p.drift_se)} | {int(p.gamma_counts.sum())} |"
+                  for p in series]
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set(xscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
+           title="Dilute drift with and without damping (5 Hz)")
+    ax.grid(True, which="both", alpha=0.25)
+    ax.legend(fontsize=8)
+    return _save(fig, out / "undamped_dilute.png"), lines + [""]
+
+
+def calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Dilute drift against the sphere count for each calibrated passage width."""
+    widths = sorted({p.values["channel.passage_width"] for p in points})
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    lines = ["## Calibration of the passage width: the dilute drift (A = 7.5 mm, f = 5 Hz, "
+             "100-300 s)", "", "| w [mm] | h [mm] | spheres | -<v_y> [mm/s] | ± se | "
+             "wall collisions per sphere and second |", "|---|---|---|---|---|---|"]
+    for w in widths:
+        series = sorted((p for p in points if p.values["channel.passage_width"] == w),
+                        key=lambda p: p.spheres)
+        h = series[0].values["channel.depth"]
+        _errorbar(ax, series, lambda p: p.spheres, lambda p: p.drift, lambda p: p.drift_se,
+                  label=f"w = {w * 1e3:g} mm, h = {h * 1e3:g} mm", fmt="o-", ms=4)
+        lines += [f"| {w * 1e3:g} | {h * 1e3:g} | {p.spheres} | {_mm(p.drift)} | "
+                  f"{_mm(p.drift_se)} | {p.wall_rate:.3g} |"
+                  for p in series]
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set(xscale="log", xlabel="spheres in the 10-cell channel (210 = full)",
+           ylabel="-<v_y> [mm/s]", title="Dilute drift in the two cells holding 21 spheres")
+    ax.grid(True, which="both", alpha=0.25)
+    ax.legend(fontsize=8)
+    return _save(fig, out / "calibrate_width.png"), lines + [""]
+
+
+def figure2_cells(cells: Mapping[str, list[Point]], out: Path) -> tuple[Path, list[str]]:
+    """Fig 2 in each calibrated cell, on one plot: what the width choice changes."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    lines = ["## Fig 2 in both calibrated cells", "",
+             "| cell | cooperative exponent | maximum at phi/phi_c | -<v_y> at the maximum "
+             "[mm/s] | dilute fills with -<v_y> within 2 se of 0 |", "|---|---|---|---|---|"]
+    for label, points in cells.items():
+        points = sorted(points, key=lambda p: p.phi)
+        pos = [p for p in points if p.drift > 0]
+        _errorbar(ax, pos, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
+                  label=label, fmt="o-", ms=4)
+        coop = [p for p in pos if DILUTE_END <= p.phi <= JAMMING_START]
+        b, b_se, _ = power_law([p.phi for p in coop], [p.drift for p in coop],
+                               [p.drift_se for p in coop])
+        top = max(points, key=lambda p: p.drift)
+        stopped = sum(1 for p in points if p.phi < DILUTE_END and abs(p.drift) < 2 * p.drift_se)
+        dilute = sum(1 for p in points if p.phi < DILUTE_END)
+        lines.append(f"| {label} | {b:.2f} ± {b_se:.2f} | {top.phi:.3g} | {_mm(top.drift)} | "
+                     f"{stopped} of {dilute} |")
+    ax.set(xscale="log", yscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
+           title="Fig 2 in the two cells holding 21 spheres (5 Hz)")
+    _regimes(ax)
+    ax.grid(True, which="both", alpha=0.25)
+    ax.legend(fontsize=8)
+    return _save(fig, out / "fig2_cells.png"), lines + [""]
+
+
+def integrator_check(gear5: list[Point], verlet: list[Point]) -> list[str]:
+    """The figures' fast integrator against the paper's, fill by fill (no plot)."""
+    lines = ["## The figures' integrator (verlet, 2e-4 s) against the paper's (gear5, 1e-5 s)",
+             "", "| spheres | -<v_y> gear5 [mm/s] | verlet | difference / se | "
+             "collision duration gear5 [ms] | verlet |", "|---|---|---|---|---|---|"]
+    by = {p.values["particles.count"]: p for p in verlet}
+    for g in sorted(gear5, key=lambda p: p.spheres):
+        v = by.get(g.values["particles.count"])
+        if v is None:
+            continue
+        z = (v.drift - g.drift) / math.hypot(v.drift_se, g.drift_se)
+        lines.append(f"| {g.spheres} | {_mm(g.drift)} ± {_mm(g.drift_se)} | {_mm(v.drift)} ± "
+                     f"{_mm(v.drift_se)} | {z:+.2f} | {g.contact_duration * 1e3:.4g} | "
+                     f"{v.contact_duration * 1e3:.4g} |")
+    return lines + [""]
+
+
+# ----------------------------------------------------------------------------- the command
+
+PLOTS: Mapping[str, tuple[str, Sequence[str], Callable]] = {
+    # figure: (spec and CSV stem, pooled keys, drawing function)
+    "fig2": ("fig2", ("particles.count",), figure2),
+    "fig8": ("fig2", ("particles.count",), figure8),
+    "fig4": ("fig4", ("channel.alpha_deg",), figure4),
+    "fig5": ("fig5", ("particles.fill",), figure5),
+    "fig6": ("fig6", ("particles.fill", "drive.amplitude"), figure6),
+    "fig7": ("fig7", ("channel.shift", "particles.count"), figure7),
+    "undamped": ("undamped", ("particles.count", "contacts.particle.gamma_n",
+                              "contacts.wall.gamma_n"), undamped),
+    "calibrate_width": ("calibrate_width", ("channel.passage_width", "channel.depth",
+                                            "particles.count"),
+                        calibration),
+}
+CELLS = {"w = 20 mm, h = 23.7 mm (standard)": "fig2", "w = 16 mm, h = 25.4 mm": "fig2_w16"}
+
+
+def make_figures(data: str | Path, out: str | Path | None = None, *,
+                 only: Sequence[str] | None = None) -> tuple[list[Path], list[str]]:
+    """Every figure whose CSV is in ``data`` (``<spec>.csv``): the PNGs written to ``out``
+    (default: ``data``) and the lines of summary.md."""
+    data = Path(data)
+    out = Path(out) if out is not None else data
+    out.mkdir(parents=True, exist_ok=True)
+    pngs, lines = [], ["# The paper's figures: the twin's numbers", "",
+                       "Written by `sawtooth-twin figures` from the sweep CSVs in this folder; "
+                       "-<v_y> is the drift towards -y (the paper's direction), mean over seeds "
+                       "± its standard error across seeds. Open markers in the plots: some runs "
+                       "of that point stopped at max_duration before four laps.", ""]
+    cache: dict[str, tuple[list[Run], int]] = {}
+    for name in [n for n in (only or PLOTS) if n in PLOTS]:
+        stem, keys, draw = PLOTS[name]
+        csv_path = data / f"{stem}.csv"
+        if not csv_path.exists():
+            lines += [f"## {name}: no {csv_path.name} (run `sawtooth-twin sweep {stem} --out "
+                      f"{csv_path}`)", ""]
+            continue
+        runs, failed = _cached(cache, stem, data)
+        png, part = draw(pool(runs, keys), out)
+        pngs.append(png)
+        wall = sum(r.number("wall_time") + r.number("setup_time") for r in runs)
+        lines += part + [f"- {len(runs)} runs ok, {failed} not ok; {wall / 60:.3g} min of run "
+                         f"time (one core) in {csv_path.name}; plot: [{png.name}]({png.name})",
+                         ""]
+    if (only is None or "fig2_cells" in only) and all((data / f"{stem}.csv").exists()
+                                                       for stem in CELLS.values()):
+        png, part = figure2_cells({label: pool(_cached(cache, stem, data)[0], ("particles.count",))
+                                   for label, stem in CELLS.items()}, out)
+        pngs.append(png)
+        lines += part + [f"- plot: [{png.name}]({png.name})", ""]
+    checks = [data / f"integrator_check_{m}.csv" for m in ("gear5", "verlet")]
+    if (only is None or "integrator_check" in only) and all(c.exists() for c in checks):
+        gear5, verlet = (pool(load_runs("integrator_check", c)[0], ("particles.count",))
+                         for c in checks)
+        lines += integrator_check(gear5, verlet)
+    (out / "summary.md").write_text("\n".join(lines))
+    return pngs, lines
+
+
+def _cached(cache: dict, stem: str, data: Path) -> tuple[list[Run], int]:
+    if stem not in cache:
+        cache[stem] = load_runs(stem, data / f"{stem}.csv")
+    return cache[stem]
+
+
+def command(args: Any) -> int:
+    """``sawtooth-twin figures``: 0, or 2 for an unknown figure name or a foreign CSV."""
+    unknown = sorted(set(args.only or ()) - set(FIGURES))
+    if unknown:
+        print(f"sawtooth-twin figures: unknown figure {', '.join(unknown)}; allowed: "
+              f"{', '.join(FIGURES)}", file=sys.stderr)
+        return 2
+    try:
+        pngs, _ = make_figures(args.data, args.out, only=args.only)
+    except (ValueError, SceneError) as exc:
+        print(f"sawtooth-twin figures: {exc}", file=sys.stderr)
+        return 2
+    for p in pngs:
+        print(f"written {p}")
+    print(f"written {Path(args.out or args.data) / 'summary.md'}")
+    return 0

@@ -1,0 +1,128 @@
+"""The paper's figures (sawtooth_twin/reports/paper.py): the pooling and fitting arithmetic
+against hand computations, the join of CSV rows with their scenes, and every committed figure
+spec builds scenes the engine accepts."""
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from sawtooth_twin import Scene, stability
+from sawtooth_twin.reports import paper
+from sawtooth_twin.sweep import _cell, load_spec, run_one
+
+from conftest import ROOT, scene_dict
+
+SMALL = scene_dict(particles={"initial_speed": 0.1},
+                   contacts={"particle": {"k_n": 1e4, "gamma_n": 5e3},
+                             "wall": {"k_n": 1e4, "gamma_n": 1.3e4}},
+                   base={"mu_s": 0.5, "mu_d": 0.4}, drive={"amplitude": 0.0075, "frequency": 5.0},
+                   channel={"shape": "sawtooth", "cells": 2, "passage_width": 0.02,
+                            "depth": 0.0238}, integrator={"method": "verlet", "dt": 2e-4})
+
+
+@pytest.fixture(scope="module")
+def small_sweep(tmp_path_factory):
+    """A two-cell fill sweep (3 counts x 2 seeds, 2 s each) run row by row, as the sweep's CSV."""
+    folder = tmp_path_factory.mktemp("figures")
+    spec_path = folder / "tiny.yaml"
+    spec_path.write_text(yaml.safe_dump({
+        "scene": SMALL, "grid": {"particles.count": [2, 10, 30]}, "seeds": 2,
+        "run": {"duration": 2.0, "warmup": 0.5}}))
+    spec = load_spec(spec_path)
+    rows = [run_one(t) for t in spec.tasks()]
+    csv_path = folder / "tiny.csv"
+    with open(csv_path, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=spec.fieldnames, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows({k: _cell(v) for k, v in r.items()} for r in rows)
+    return spec_path, csv_path, rows
+
+
+def test_power_law_recovers_a_known_exponent():
+    rng = np.random.default_rng(7)
+    x = np.geomspace(0.08, 0.6, 9)
+    exact = 3e-3 * x ** 0.6
+    b, se, c = paper.power_law(x, exact, np.full(9, 1e-5))
+    assert b == pytest.approx(0.6, abs=1e-9) and c == pytest.approx(3e-3, rel=1e-9)
+    # 5 % noise: the fit lands within 3 of its standard errors, and the error is not tiny
+    noisy = exact * (1 + 0.05 * rng.standard_normal(9))
+    b, se, _ = paper.power_law(x, noisy, 0.05 * noisy)
+    assert abs(b - 0.6) < 3 * se and 0.01 < se < 0.2
+    assert math.isnan(paper.power_law(x[:2], exact[:2], exact[:2])[0])  # too few points
+    assert math.isnan(paper.power_law(x, -exact, exact)[0])  # not positive
+
+
+def test_rows_join_their_scenes_and_pool_over_seeds(small_sweep):
+    spec_path, csv_path, rows = small_sweep
+    runs, failed = paper.load_runs(str(spec_path), csv_path)
+    assert failed == 0 and len(runs) == 6
+    capacity = Scene.from_dict(scene_dict(**{**SMALL, "particles": {"fill": 1.0}})).particles.count
+    points = paper.pool(runs, ("particles.count",))
+    assert [p.spheres for p in points] == [2, 10, 30]
+    for p in points:
+        mine = [r for r in rows if r["particles.count"] == p.spheres]
+        drifts = [-r["drift_speed"] for r in mine]  # the paper's direction is -y
+        assert p.phi == pytest.approx(p.spheres / capacity, rel=1e-12)
+        assert p.seeds == 2 and p.drift == pytest.approx(np.mean(drifts), rel=1e-12)
+        assert p.drift_se == pytest.approx(abs(drifts[0] - drifts[1]) / 2, rel=1e-9)
+        hist = np.sum([r["gamma_histogram"] for r in mine], axis=0)
+        assert p.gamma_counts.tolist() == hist.tolist()
+        assert p.gamma_counts.sum() == sum(r["wall_collisions"] for r in mine)
+        observed = sum(r["sim_time"] - 0.5 for r in mine) * p.spheres  # warm-up 0.5 s
+        assert p.wall_rate == pytest.approx(p.gamma_counts.sum() / observed, rel=1e-12)
+        durations = [r["contact_duration"] for r in mine]
+        assert p.contact_duration == pytest.approx(np.mean(durations), rel=1e-12)
+
+
+def test_a_single_seed_keeps_the_runs_own_error(small_sweep):
+    spec_path, csv_path, rows = small_sweep
+    runs, _ = paper.load_runs(str(spec_path), csv_path)
+    one = [r for r in runs if r.seed == 0]
+    for p, r in zip(paper.pool(one, ("particles.count",)), one):
+        assert p.drift_se == float(r.row["drift_stderr"])
+
+
+def test_figure_2_draws_and_tabulates_every_fill(small_sweep, tmp_path):
+    spec_path, csv_path, _ = small_sweep
+    points = paper.pool(paper.load_runs(str(spec_path), csv_path)[0], ("particles.count",))
+    png, lines = paper.figure2(points, tmp_path)
+    assert png.stat().st_size > 10_000
+    table = [line for line in lines if line.startswith("| 0.")]
+    assert [int(line.split("|")[2]) for line in table] == [2, 10, 30]
+    png8, lines8 = paper.figure8(points, tmp_path)
+    assert png8.exists() and any("mean duration" in line for line in lines8)
+
+
+def test_a_csv_of_another_spec_is_refused(small_sweep, tmp_path):
+    spec_path, csv_path, _ = small_sweep
+    other = tmp_path / "other.yaml"
+    other.write_text(yaml.safe_dump({"scene": SMALL, "grid": {"particles.count": [3]},
+                                     "run": {"duration": 2.0}}))
+    with pytest.raises(ValueError, match="not a run of spec"):
+        paper.load_runs(str(other), csv_path)
+
+
+def test_missing_csvs_are_listed_not_invented(tmp_path, capsys):
+    pngs, lines = paper.make_figures(tmp_path, only=["fig2", "fig5"])
+    assert pngs == []
+    assert "no fig2.csv" in (tmp_path / "summary.md").read_text()
+    assert any("no fig5.csv" in line for line in lines)
+    from sawtooth_twin.cli import main
+    assert main(["figures", "--data", str(tmp_path), "--only", "fig9"]) == 2
+    assert "unknown figure fig9" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig4", "fig5", "fig6", "fig7", "undamped",
+                                  "integrator_check", "calibrate_width"])
+def test_committed_specs_build_scenes_the_engine_accepts(name):
+    spec = load_spec(ROOT / "config" / "sweeps" / f"{name}.yaml")
+    seen = set()
+    for task in spec.tasks():
+        key = json.dumps(dict(task.values), sort_keys=True)
+        if key in seen:  # seeds change nothing the check looks at
+            continue
+        seen.add(key)
+        stability.check_scene(Scene.from_dict(task.scene))  # raises when it would be refused
