@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export RERUN_TELEMETRY_ENABLED := false
 
-.PHONY: run simulate test bench bench-lammps venv lock clean
+.PHONY: run simulate test bench bench-lammps reproduce venv lock clean
 
 $(STAMP): requirements.lock setup.py setup.cfg package.xml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -34,6 +34,18 @@ bench: $(STAMP)
 # Cross-check and speed against LAMMPS (needs `lmp`: apt-get install lammps); about 20 minutes.
 bench-lammps: $(STAMP)
 	$(BIN)/python -m bench.lammps.run --profile
+
+# The paper's figures: every sweep of docs/reproduction/README.md, then the plots. Sweeps resume
+# from their CSVs, so with the committed CSVs this only redraws; delete them to recompute
+# (about an hour on 2 cores).
+REPRO := docs/reproduction
+reproduce: $(STAMP)
+	for s in calibrate_width fig2 fig2_w16 fig4 fig5 fig6 fig7 undamped; do \
+		$(BIN)/sawtooth-twin sweep $$s --out $(REPRO)/$$s.csv || exit 1; done
+	$(BIN)/sawtooth-twin sweep integrator_check --out $(REPRO)/integrator_check_gear5.csv
+	$(BIN)/sawtooth-twin sweep integrator_check --method verlet --dt 2e-4 \
+		--out $(REPRO)/integrator_check_verlet.csv
+	$(BIN)/sawtooth-twin figures --data $(REPRO)
 
 # Re-resolve requirements.txt into requirements.lock: every distribution pip would download.
 # (pip freeze would also list the ROS message packages that the ROS wheels register themselves,

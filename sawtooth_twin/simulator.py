@@ -11,7 +11,7 @@ from .errors import SceneError, SimulationUnstable
 from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
 from .kernels import step as step_kernel
 from .kernels.base import slave_rolling_spins
-from .kernels.integrators import STACK_DEPTH
+from .kernels.integrators import DAMPING_STABLE_H, STACK_DEPTH
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION, NeighbourList
 from .observables import (Estimate, contact_durations, drift_velocity, mean_estimate,
@@ -143,7 +143,9 @@ class Simulator:
             vmax_dt2=(stability.runaway_speed(scene) * self.dt) ** 2,
             cutoff=p.diameter + skin, half_skin2=(0.5 * skin) ** 2,
             inv_bin=1.0 / geom.walls.bin_size if geom else 0.0,
-            wall_reach=wall_list_reach(p.radius))
+            wall_reach=wall_list_reach(p.radius),
+            slip_hold=(3.5 * base.mu_d * base.gravity * self.dt
+                       / DAMPING_STABLE_H[scene.integrator.method] if base else 0.0))
 
     # ------------------------------------------------------------------ public state
     @property
@@ -287,8 +289,10 @@ class Simulator:
                     f"(allowed: {100 * stability.MAX_OVERLAP_FRACTION:.0f} %); the contacts are "
                     f"too soft or dt too large (largest dt resolving the contacts: "
                     f"{stability.max_stable_dt(self.scene):.3g} s)")
-        return (f"runaway energy {where}: speed {value:.3g} m/s exceeds "
-                f"{stability.runaway_speed(self.scene):.3g} m/s")
+        limit = stability.runaway_speed(self.scene)
+        digits = next(n for n in (3, 6, 9, 17) if f"{value:.{n}g}" != f"{limit:.{n}g}")
+        return (f"runaway energy {where}: speed {value:.{digits}g} m/s exceeds "
+                f"{limit:.{digits}g} m/s")
 
     def _call(self, nsteps: int):
         s, nl = self.state, self.neighbours

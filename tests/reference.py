@@ -96,3 +96,28 @@ def kondic_sphere(t_end: float, *, v0: np.ndarray, w0: np.ndarray, radius: float
             y[5] += 5.0 / 7.0 * s[0] / radius
     Y = np.concatenate(ys)
     return {"t": np.concatenate(ts), "x": Y[:, :2], "v": Y[:, 2:4], "w": Y[:, 4:6]}
+
+
+def slip_to_rolling(*, v0: np.ndarray, mu_d: float, g: float, amplitude: float,
+                    frequency: float) -> tuple[float, np.ndarray]:
+    """A sphere without spin sliding at v0 [m/s] on the plate: the time [s] at which its slip s
+    (= v - R w x z, starting at v0) has decayed to zero, and its velocity [m/s] then. The slip
+    may curve (the drive F_o = (-m A omega^2 cos(omega t), 0) pulls it sideways); friction
+    -mu_d m g s/|s| decelerates the translation by mu_d g and the slip by (7/2) mu_d g.
+    DOP853 with an event at |s| = 1e-9 m/s."""
+    omega = 2 * math.pi * frequency
+
+    def rhs(t, y):  # y = (vx, vy, sx, sy)
+        fo = np.array([-amplitude * omega ** 2 * math.cos(omega * t), 0.0])
+        u = y[2:] / np.linalg.norm(y[2:])
+        return np.concatenate([fo - mu_d * g * u, fo - 3.5 * mu_d * g * u])
+
+    def stops(t, y):
+        return np.linalg.norm(y[2:]) - 1e-9
+
+    stops.terminal = True
+    v0 = np.asarray(v0, dtype=float)
+    sol = solve_ivp(rhs, (0.0, 1.0), np.concatenate([v0, v0]), method="DOP853", rtol=RTOL,
+                    atol=1e-15, events=stops)
+    y = sol.y_events[0][0]
+    return float(sol.t_events[0][0]), y[:2] - 2.0 / 7.0 * y[2:]

@@ -8,7 +8,7 @@ import pytest
 from sawtooth_twin import Scene, Simulator
 
 from conftest import MASS, R, TABLE_I, scene_dict
-from reference import kondic_sphere
+from reference import kondic_sphere, slip_to_rolling
 
 G = 9.81
 BASE = {"mu_s": TABLE_I["mu_s"], "mu_d": TABLE_I["mu_d"], "gravity": G}
@@ -93,6 +93,27 @@ def test_stick_slip_follows_event_located_reference(method):
     assert np.max(np.abs(v[:, 0] - ref["v"][:, 0])) < 1e-4 * v_scale
     assert np.max(np.abs(w[:, 1] - ref["w"][:, 1])) * R < 1e-4 * v_scale
     assert np.max(np.abs(x[:, 0] - ref["x"][:, 0])) < 5e-4 * A
+
+
+@pytest.mark.parametrize("method", ["gear5", "verlet"])
+def test_slowly_decaying_slip_goes_back_to_rolling(method):
+    """The drive nearly balances sliding friction ((2/7)|F_o| = 0.9 mu_d m g) and pulls the
+    slip sideways: it decays slowly to zero and the sphere must roll from then on. Below
+    (7/2) mu_d g dt / 0.16 of slip gear5 cannot follow the friction's direction (it swings
+    it sideways every other step and the slip never reaches zero) unless the direction is
+    held there (kernels/base.kondic_friction)."""
+    f = 1.0
+    A = 0.9 * 3.5 * TABLE_I["mu_d"] * G / (2 * math.pi * f) ** 2
+    v0 = np.array([0.0, 0.01])
+    t_ref, v_ref = slip_to_rolling(v0=v0, mu_d=TABLE_I["mu_d"], g=G, amplitude=A, frequency=f)
+    sim = lone_sphere(drive={"amplitude": A, "frequency": f}, velocity=v0, method=method)
+    dt = sim.dt
+    while not sim.state.rolling[0] and sim.time < 2 * t_ref:
+        sim.run_steps(1)
+    assert sim.state.rolling[0], f"still sliding at {sim.time:.4g} s (reference: {t_ref:.4g} s)"
+    assert abs(sim.time - t_ref) <= 2 * dt
+    # rolling on for up to 2 dt, the velocity changes by (5/7) |F_o| / m per second
+    assert np.max(np.abs(sim.velocities[0] - v_ref)) < 2 * dt * 5 / 7 * A * (2 * math.pi * f) ** 2
 
 
 def test_fast_plate_makes_sphere_slide():

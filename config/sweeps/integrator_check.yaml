@@ -1,6 +1,6 @@
 # Are the figures' fast settings (verlet, dt = 2e-4 s) good enough away from the standard fill
-# that docs/accuracy checked? Three fills of Fig 2 (dilute edge, maximum, jamming) with the
-# paper's gear5 at 1e-5 s; run it again with --method verlet --dt 2e-4 to compare.
+# that docs/accuracy checked? Five fills of Fig 2 (dilute, its edge, the maximum, jamming)
+# with the paper's gear5 at 1e-5 s; run it again with --method verlet --dt 2e-4 to compare.
 #   sawtooth-twin sweep integrator_check --out docs/reproduction/integrator_check_gear5.csv
 #   sawtooth-twin sweep integrator_check --method verlet --dt 2e-4 \
 #       --out docs/reproduction/integrator_check_verlet.csv
@@ -11,6 +11,6 @@ set:
   particles.fill: null
   particles.initial_speed: 0.1
 grid:
-  particles.count: [21, 126, 200]
-seeds: 2
+  particles.count: [1, 5, 21, 126, 200]
+seeds: 4
 run: {duration: 150.0, warmup: 10.0}

@@ -1,13 +1,18 @@
-# Reproduction of an open finding of the accuracy study (see the README, Accuracy): run with
+# The case that showed gear5 missing a re-stick (README, "Choices": sliding -> rolling); run with
 #   .venv/bin/python docs/accuracy/gear5_restick.py
-"""gear5 does not re-stick a sliding sphere whose slip decays to zero (verlet does).
-Sphere 9 of a 30-sphere, 2-cell standard scene with random rolling starts (rng seed 1)."""
+"""A sliding sphere whose slip decays to zero must roll again. Until the friction direction
+was held below (7/2) mu_d g dt / 0.1633 of slip, gear5 swung that direction sideways every
+other step and the slip settled near that level instead of reaching zero (minimum slip
+4.9e-6 / 1.2e-6 / 4.6e-7 m/s at dt 1e-6 / 1e-7 / 2.5e-8 s, never rolled), while verlet rolled.
+Sphere 9 of a 30-sphere, 2-cell scene in the first calibrated cell (w = 16 mm, h = 25.4 mm)
+with random rolling starts (rng seed 1); now every line should say "rolled: True"."""
 import numpy as np
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.reports.stability import standard_scene
 from sawtooth_twin.sweep import apply_changes
 R = 0.006
-base = apply_changes(standard_scene(), {"channel.cells": 2, "particles.fill": None,
+base = apply_changes(standard_scene(), {"channel.cells": 2, "channel.passage_width": 0.016,
+                                        "channel.depth": 0.0254, "particles.fill": None,
                                         "particles.count": 30, "particles.tracer_fraction": None})
 pos = Simulator(Scene.from_dict(base)).positions
 rng = np.random.default_rng(1)

@@ -9,7 +9,7 @@ import math
 from ..jit import inline_kernel, kernel
 
 @inline_kernel
-def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg):
+def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg, hold):
     """Friction force of the plate on one sphere.
 
     fox, foy: every other horizontal force [N]; (sx, sy): the contact-point slip
@@ -17,6 +17,13 @@ def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg):
     rolling sphere); rolling: the sphere's current mode; (ux, uy) the slip direction used last.
     Rolling keeps v_w = 0 with f = -(2/7) F_o while |f| <= mu_s m g; otherwise the sphere slides
     with f = -mu_d m g v_w/|v_w|. Returns (fx, fy, rolling, ux, uy).
+
+    hold: the slip [in the units of (sx, sy)] below which the direction used last is kept.
+    Friction damps the slip across its direction at the rate (7/2) mu_d g / |v_w|, which
+    diverges as the slip goes to zero; below (7/2) mu_d g dt / DAMPING_STABLE_H the
+    integrator cannot follow that direction (gear5 swings it sideways, period 2, and the slip
+    settles near the hold value instead of reaching zero). With the direction held, the slip
+    moves smoothly and ``slip_reversed`` sees it cross zero.
     """
     if rolling:
         fx = -2.0 / 7.0 * fox
@@ -29,7 +36,7 @@ def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg):
         uy = foy / fo
     else:
         s = math.sqrt(sx * sx + sy * sy)
-        if s > 0.0:
+        if s > hold:
             inv_s = 1.0 / s
             ux = sx * inv_s
             uy = sy * inv_s

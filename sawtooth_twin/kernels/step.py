@@ -21,10 +21,12 @@ Params = namedtuple("Params", [
     "dt", "inv_dt", "half_dt2", "period", "radius", "diameter", "inv_d", "inv_m", "mass",
     "r_over_inertia", "k_n", "gamma_m", "k_w", "gamma_mw", "mu_s_mg", "mu_d_mg",
     "max_overlap", "vmax_dt2", "cutoff", "half_skin2", "inv_bin", "wall_reach",
+    "slip_hold",
 ])
 Params.__doc__ = """Scalars of a scene for the kernel, SI units; gamma_m = gamma_n m_eff [kg/s],
 r_over_inertia = R / I [1/(kg m)], mu_*_mg = mu m g [N], vmax_dt2 = (v_max dt)^2 [m^2],
-half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m], wall_reach = R + skin [m]."""
+half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m], wall_reach = R + skin [m],
+slip_hold: slip [m/s] below which the sliding friction keeps its direction (base.kondic_friction)."""
 
 
 @inline_kernel
@@ -83,7 +85,7 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratc
                 sy = v_ev[i, 1] + prm.radius * w_ev[i, 0]
             fx, fy, roll, ux, uy = kondic_friction(
                 fox, foy, sx, sy, was_rolling, slip_u[i, 0], slip_u[i, 1], prm.mu_s_mg,
-                prm.mu_d_mg)
+                prm.mu_d_mg, prm.slip_hold)
             rolling[i] = roll
             slip_u[i, 0] = ux
             slip_u[i, 1] = uy

@@ -60,7 +60,8 @@ class Point:
     """A grid point with its seeds pooled. drift, drift_se [m/s] (-v_y); contact_duration,
     contact_duration_se [s]; gamma_over_90 [-] and its se; gamma_counts: summed histogram over
     GAMMA_BINS; contact_count: finished collisions per seed; wall_rate: side-wall collisions per
-    sphere and simulated second after the warm-up; complete: runs that reached their laps (or duration); wall_time [s] summed."""
+    sphere and simulated second after the warm-up; complete: runs that reached their laps (or
+    their fixed duration); passage_width [m]."""
     values: dict
     phi: float
     spheres: int
@@ -75,7 +76,6 @@ class Point:
     gamma_over_90_se: float
     gamma_counts: np.ndarray = field(repr=False)
     wall_rate: float
-    wall_time: float
     passage_width: float
 
 
@@ -105,11 +105,12 @@ def load_runs(spec_name: str, csv_path: str | Path) -> tuple[list[Run], int]:
 
 def _pooled(values: Sequence[float], own_se: Sequence[float]) -> tuple[float, float]:
     """Mean over seeds and its standard error (the one run's own error for a single seed)."""
-    v = np.asarray([x for x in values if math.isfinite(x)], dtype=float)
-    if len(v) == 0:
+    kept = [(x, se) for x, se in zip(values, own_se) if math.isfinite(x)]
+    if not kept:
         return math.nan, math.nan
-    if len(v) == 1:
-        return float(v[0]), float(own_se[0]) if own_se else math.nan
+    if len(kept) == 1:
+        return float(kept[0][0]), float(kept[0][1])
+    v = np.array([x for x, _ in kept])
     return float(v.mean()), float(v.std(ddof=1) / math.sqrt(len(v)))
 
 
@@ -137,7 +138,6 @@ def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
             gamma_over_90=gamma_over_90, gamma_over_90_se=g90_se, gamma_counts=counts,
             wall_rate=float(counts.sum() / sum(int(r.row["spheres"]) * r.observed
                                                for r in group)),
-            wall_time=float(sum(r.number("wall_time") for r in group)),
             passage_width=group[0].passage_width))
     return points
 
@@ -236,12 +236,22 @@ def figure2(points: list[Point], out: Path) -> tuple[Path, list[str]]:
         *[f"| {p.phi:.3g} | {p.spheres} | {p.seeds} | {p.complete} | {_mm(p.drift)} | "
           f"{_mm(p.drift_se)} |" for p in points], "",
         f"- cooperative regime ({DILUTE_END} to {JAMMING_START}, {len(coop)} fills): exponent "
-        f"**{b:.2f} ± {b_se:.2f}** (paper: 0.6 ± 0.05)",
+        f"**{b:.2f} ± {b_se:.2f}** (paper: 0.6 ± 0.05); local exponents "
+        + ", ".join(f"{lo:g}-{hi:g}: {_local_exponent(coop, lo, hi)}"
+                    for lo, hi in ((DILUTE_END, 0.25), (0.25, JAMMING_START))),
         f"- maximum at phi/phi_c = **{top.phi:.3g}** ({_mm(top.drift)} mm/s; paper: near 0.6)",
         f"- dilute regime (below {DILUTE_END}): -<v_y> from {_mm(min(p.drift for p in dilute))} "
-        f"to {_mm(max(p.drift for p in dilute))} mm/s over {len(dilute)} fills" if dilute else
+        f"to {_mm(max(p.drift for p in dilute))} mm/s over {len(dilute)} fills, exponent "
+        f"{_local_exponent(dilute, 0.0, DILUTE_END)} (paper: flat)" if dilute else
         "- no dilute fills", ""]
     return png, lines
+
+
+def _local_exponent(points: Sequence[Point], lo: float, hi: float) -> str:
+    """The power-law exponent of the points with lo <= phi <= hi, as text."""
+    sel = [p for p in points if lo <= p.phi <= hi]
+    b, b_se, _ = power_law([p.phi for p in sel], [p.drift for p in sel], [p.drift_se for p in sel])
+    return f"{b:.2f} ± {b_se:.2f}" if math.isfinite(b) else "n/a"
 
 
 def figure8(points: list[Point], out: Path) -> tuple[Path, list[str]]:
