@@ -47,7 +47,8 @@ def initial_positions(scene: Scene, geom: ChannelGeometry | None,
     return sites[np.sort(rng.choice(len(sites), size=p.count, replace=False))]
 
 
-def rolling_start(speed: float, radius: float, angles: np.ndarray) -> tuple:
+def rolling_start(speed: float, radius: float,
+                  angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Velocities (n, 2) [m/s] of ``speed`` along ``angles`` [rad] and the spins (n, 2) [rad/s]
     that make them roll (contact point at rest: v_x = R w_y, v_y = -R w_x)."""
     vel = speed * np.stack([np.cos(angles), np.sin(angles)], axis=1)

@@ -88,7 +88,8 @@ from .simulator import Simulator
 
 OBSERVABLE_COLUMNS = ("spheres", "method", "dt", "sim_time", "laps", "stop", "drift_speed",
                       "drift_stderr", "wall_collisions", "gamma_over_90", "gamma_histogram",
-                      "contact_count", "contact_duration", "contact_duration_stderr", "setup_time", "wall_time")
+                      "contact_count", "contact_duration", "contact_duration_stderr",
+                      "setup_time", "wall_time")
 GAMMA_BINS = np.linspace(0.0, 180.0, 19)  # [deg]
 STATUSES = ("ok", "unstable", "scene_error", "error")
 _TOP_KEYS = ("name", "description", "scene", "set", "grid", "zip", "seeds", "run", "columns")

@@ -2,9 +2,9 @@
 #   .venv/bin/python docs/reproduction/gamma_by_contact_duration.py      (about 2 minutes)
 """The fraction of side-wall contacts leaving with gamma > 90 deg (moving with the drift), for
 all contacts and for those shorter than a few limits, at Fig 5's fills (6.4 Hz, 7.5 mm; one
-seed, 60 s, the first 10 s left out; the Fig 5 spec's integrator). A binary sphere-wall collision
-lasts 7-11 ms here (Hertz, 0.02-0.1 m/s); longer contacts are spheres pressed against a wall by
-the drive or by their neighbours."""
+seed, 60 s, the first 10 s left out; the Fig 5 spec's integrator). A head-on sphere-wall
+collision with Table I's wall damping lasts 13-16 ms at 0.2-0.02 m/s (reports/reference.py);
+much longer contacts are spheres held against a wall by the drive or by their neighbours."""
 import numpy as np
 
 from sawtooth_twin import Scene, Simulator

@@ -277,8 +277,8 @@ def figure8(points: list[Point], out: Path) -> tuple[Path, list[str]]:
         *[f"| {p.phi:.3g} | {p.contact_count:.4g} | {p.contact_duration * 1e3:.3g} | "
           f"{p.contact_duration_se * 1e3:.2g} |" for p in points], "",
         f"- mean over the cooperative fills: {base * 1e3:.3g} ms; largest in the jamming regime: "
-        + (f"{peak.contact_duration * 1e3:.3g} ms at {peak.phi:.3g}, **{peak.contact_duration / base:.2f}x** "
-           f"(paper: doubles)" if peak else "n/a"), ""]
+        + (f"{peak.contact_duration * 1e3:.3g} ms at {peak.phi:.3g}, "
+           f"**{peak.contact_duration / base:.2f}x** (paper: doubles)" if peak else "n/a"), ""]
     return png, lines
 
 
@@ -296,7 +296,8 @@ def figure4(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     ax.grid(True, alpha=0.25)
     png = _save(fig, out / "fig4_drift_vs_alpha.png")
     lines = ["## Fig 4: drift speed against alpha (A = 7.5 mm, f = 6.4 Hz)", "",
-             "| alpha [deg] | phi/phi_c | spheres | -<v_y> [mm/s] | ± se |", "|---|---|---|---|---|",
+             "| alpha [deg] | phi/phi_c | spheres | -<v_y> [mm/s] | ± se |",
+             "|---|---|---|---|---|",
              *[f"| {p.values['channel.alpha_deg']:g} | {p.phi:.3g} | {p.spheres} | "
                f"{_mm(p.drift)} | {_mm(p.drift_se)} |" for p in points], ""]
     return png, lines
