@@ -164,7 +164,7 @@ def _build_walls(ch: Channel, radius: float) -> Walls:
     nbins = max(1, int(period / radius))
     bin_size = period / nbins
     # A slot lists what comes within R + skin of its y range: the per-sphere wall lists built
-    # from it (kernels.walls.build_wall_lists) must hold every wall point a sphere can touch
+    # from it (kernels.walls.build_wall_items) must hold every wall point a sphere can touch
     # before the next rebuild.
     reach = wall_list_reach(radius) * (1.0 + 1e-6)
     seg_lo = np.minimum(seg_a[:, 1], seg_b[:, 1]) - reach

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sawtooth_twin.geometry import channel_geometry, wall_list_reach
-from sawtooth_twin.kernels.walls import build_wall_lists, wall_forces
+from sawtooth_twin.kernels.walls import build_wall_items, wall_item_forces
 from sawtooth_twin.scene import Channel
 
 from conftest import R
@@ -71,11 +71,14 @@ def brute_wall_forces(pos, walls):
 
 @numba.njit
 def _call(pos, vel, force, walls, inv_bin, since, events, n_events):
-    items = np.zeros((len(pos), 8), np.int64)
-    count = np.zeros(len(pos), np.int64)
-    ok = build_wall_lists(pos, walls, inv_bin, REACH, items, count)
-    wall_forces(pos, vel, force, walls, items, count, R, K, GM, INV_D, True, since, 0, events,
-                n_events)
+    """The step kernel's wall path: the flat item list, then the forces over it."""
+    n = len(pos)
+    start = np.zeros(n + 1, np.int64)
+    wall_i = np.zeros(8 * n, np.int64)
+    wall_item = np.zeros(8 * n, np.int64)
+    ok = build_wall_items(pos, walls, inv_bin, REACH, start, wall_i, wall_item)
+    wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, R, K, GM, INV_D, True,
+                     np.zeros(n, np.bool_), since, 0, events, n_events)
     return ok
 
 

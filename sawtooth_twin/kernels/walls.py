@@ -3,8 +3,6 @@ and y bin."""
 import math
 from collections import namedtuple
 
-import numpy as np
-
 from ..jit import inline_kernel
 from .contact import hertz_force
 
@@ -144,49 +142,3 @@ def wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k
                     wall_since[i] = -1
             touched[i] = False
     return worst, worst_i
-
-
-# Per-sphere rows (items (n, maxw), count (n,)): the layout of tests and tools that predate
-# the flat list; thin adapters over the flat kernels above, not used by the step kernel.
-@inline_kernel
-def build_wall_lists(pos, walls, inv_bin, reach, items, count):
-    """:func:`build_wall_items` into rows: items[i, :count[i]]. Returns False if some sphere
-    has more than maxw items."""
-    n = pos.shape[0]
-    maxw = items.shape[1]
-    start = np.zeros(n + 1, np.int64)
-    cap = 4 * n + 64
-    while True:
-        wall_i = np.zeros(cap, np.int64)
-        wall_item = np.zeros(cap, np.int64)
-        if build_wall_items(pos, walls, inv_bin, reach, start, wall_i, wall_item):
-            break
-        cap *= 2
-    ok = True
-    for i in range(n):
-        c = start[i + 1] - start[i]
-        if c > maxw:
-            ok = False
-        count[i] = min(c, maxw)
-        for q in range(count[i]):
-            items[i, q] = wall_item[start[i] + q]
-    return ok
-
-
-@inline_kernel
-def wall_forces(pos, vel, force, walls, items, count, radius, k_n, gamma_m, inv_d, track,
-                wall_since, step, events, n_events):
-    """:func:`wall_item_forces` on per-sphere rows items[i, :count[i]]."""
-    n = pos.shape[0]
-    start = np.zeros(n + 1, np.int64)
-    for i in range(n):
-        start[i + 1] = start[i] + count[i]
-    wall_i = np.zeros(start[n], np.int64)
-    wall_item = np.zeros(start[n], np.int64)
-    for i in range(n):
-        for q in range(count[i]):
-            wall_i[start[i] + q] = i
-            wall_item[start[i] + q] = items[i, q]
-    touched = np.zeros(n, np.bool_)
-    return wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k_n,
-                            gamma_m, inv_d, track, touched, wall_since, step, events, n_events)
