@@ -136,9 +136,10 @@ def _add_figures(sub) -> None:
     fig.add_argument("--data", default="docs/reproduction",
                      help="folder with <spec>.csv (default: docs/reproduction)")
     fig.add_argument("--out", help="folder for the PNGs and summary.md (default: --data)")
+    from .reports.paper import FIGURES
+
     fig.add_argument("--only", nargs="+", metavar="FIGURE",
-                     help="only these: fig2 fig4 fig5 fig6 fig7 fig8 undamped calibrate_width "
-                          "fig2_cells integrator_check")
+                     help=f"only these: {' '.join(FIGURES)}")
     fig.set_defaults(func=run)
 
 

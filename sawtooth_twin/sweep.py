@@ -502,8 +502,9 @@ def run_one(task: RunTask) -> dict[str, Any]:
 
 # ----------------------------------------------------------------------------- the CSV
 
-def _cell(value: Any) -> str:
-    """CSV text of a value: floats round-trip exactly (repr), lists and mappings as JSON."""
+def csv_cell(value: Any) -> str:
+    """CSV text of a value: floats round-trip exactly (repr; numpy 2 would write np.float64(x)),
+    booleans lower case, None empty, lists and mappings as JSON."""
     if value is None:
         return ""
     if isinstance(value, (bool, np.bool_)):
@@ -623,7 +624,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, *, scheduler: str | None = None,
                         lost.append(_one_line(f"{fut.key}: {why}"))
                     else:
                         row = fut.result()
-                        writer.writerow({k: _cell(v) for k, v in row.items()})
+                        writer.writerow({k: csv_cell(v) for k, v in row.items()})
                         fh.flush()
                         statuses[row["status"]] = statuses.get(row["status"], 0) + 1
                     fut.release()

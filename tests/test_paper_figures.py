@@ -11,7 +11,7 @@ import yaml
 
 from sawtooth_twin import Scene, stability
 from sawtooth_twin.reports import paper
-from sawtooth_twin.sweep import _cell, load_spec, run_one
+from sawtooth_twin.sweep import csv_cell, load_spec, run_one
 
 from conftest import ROOT, scene_dict
 
@@ -37,7 +37,7 @@ def small_sweep(tmp_path_factory):
     with open(csv_path, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=spec.fieldnames, extrasaction="ignore")
         writer.writeheader()
-        writer.writerows({k: _cell(v) for k, v in r.items()} for r in rows)
+        writer.writerows({k: csv_cell(v) for k, v in r.items()} for r in rows)
     return spec_path, csv_path, rows
 
 

@@ -1,6 +1,6 @@
 # Fig 6 of the paper: drift speed against the shaking amplitude at f = 5 Hz for three fills.
 # The paper names no fills; we take one per regime (0.06 dilute, 0.3 cooperative, 0.8
-# jamming). The passage is 20 mm wide, so half of it is A = 10 mm; above 17.7 mm the plate's
+# jamming). The passage is 20 mm wide, so half of it is A = 10 mm; above 17.4 mm the plate's
 # acceleration exceeds (7/2) mu_s g and the spheres slide.
 #   sawtooth-twin sweep fig6 --out docs/reproduction/fig6.csv
 name: fig6

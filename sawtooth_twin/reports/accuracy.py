@@ -834,26 +834,16 @@ def linear_trend(drift: Sequence[Row], method: str, at: float) -> tuple[float, f
 
 def write_csv(rows: Sequence[Row], path: str | Path) -> Path:
     """Every row, every field (floats as repr, booleans lower case, None empty)."""
+    from ..sweep import csv_cell
+
     path = Path(path)
     names = [f.name for f in fields(Row)]
     with open(path, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=names, lineterminator="\n")
         writer.writeheader()
         for r in rows:
-            writer.writerow({k: _cell(v) for k, v in asdict(r).items()})
+            writer.writerow({k: csv_cell(v) for k, v in asdict(r).items()})
     return path
-
-
-def _cell(v: Any) -> str:
-    if v is None:
-        return ""
-    if isinstance(v, (bool, np.bool_)):
-        return str(bool(v)).lower()
-    if isinstance(v, (float, np.floating)):
-        return repr(float(v))  # numpy 2 writes np.float64(x) otherwise
-    if isinstance(v, np.integer):
-        return str(int(v))
-    return str(v)
 
 
 _COLOURS = {"gear5": "tab:blue", "verlet": "tab:orange"}
@@ -898,34 +888,31 @@ def _series(rows: Sequence[Row], method: str, quantity: str) -> list[Row]:
                    r.status == "ok"), key=lambda r: r.dt)
 
 
-def _panel_a(ax, rows: Sequence[Row]) -> None:
+def _error_lines(ax, rows: Sequence[Row], lines: Sequence[tuple[str, str, str]]) -> None:
+    """Error against wall time of each integrator, one line per (quantity, style, label with
+    {m} for the method); the first quantity gets its dt written at the points."""
     for m in METHODS:
-        for q, style in (("restitution", "o-"), ("duration", "s--")):
+        for k, (q, style, label) in enumerate(lines):
             sel = _series(rows, m, q)
             if not sel:
                 continue
             xs, ys = [r.wall_time for r in sel], [r.error for r in sel]
-            ax.plot(xs, ys, style, color=_COLOURS.get(m), ms=4, lw=1,
-                    label=f"{m}: {'restitution' if q == 'restitution' else 'contact duration'}")
-            if q == "restitution":
+            ax.plot(xs, ys, style, color=_COLOURS.get(m), ms=4, lw=1, label=label.format(m=m))
+            if k == 0:
                 _annotate(ax, xs, ys, [r.dt for r in sel], _COLOURS.get(m))
+
+
+def _panel_a(ax, rows: Sequence[Row]) -> None:
+    _error_lines(ax, rows, (("restitution", "o-", "{m}: restitution"),
+                            ("duration", "s--", "{m}: contact duration")))
     ax.set_xlabel("wall time of the collisions [s]")
     ax.set_ylabel("largest relative error")
     ax.set_title("(a) single collisions vs scipy reference (dt [s] at the points)", fontsize=9)
 
 
 def _panel_b(ax, rows: Sequence[Row]) -> None:
-    for m in METHODS:
-        for q, style in (("position", "o-"), ("position_own", "^:")):
-            sel = _series(rows, m, q)
-            if not sel:
-                continue
-            xs, ys = [r.wall_time for r in sel], [r.error for r in sel]
-            ax.plot(xs, ys, style, color=_COLOURS.get(m), ms=4, lw=1,
-                    label=f"{m}" + (" vs gear5 reference" if q == "position" else
-                                    f" vs {m} at the reference dt"))
-            if q == "position":
-                _annotate(ax, xs, ys, [r.dt for r in sel], _COLOURS.get(m))
+    _error_lines(ax, rows, (("position", "o-", "{m} vs gear5 reference"),
+                            ("position_own", "^:", "{m} vs {m} at the reference dt")))
     floor = [r for r in rows if r.quantity == "reference_check"]
     if floor:
         ax.axhline(floor[0].error, color="grey", ls="--", lw=1,

@@ -29,14 +29,9 @@ from ..sweep import GAMMA_BINS, find_spec, load_spec, read_rows
 
 DILUTE_END = 0.08  # the paper's regime borders in phi/phi_c
 JAMMING_START = 0.6
-FIGURES = ("fig2", "fig4", "fig5", "fig6", "fig7", "fig8", "undamped", "calibrate_width",
-           "fig2_cells", "integrator_check")
 # The numbers the paper states in its text (its figures themselves are not in the source).
-PAPER = {
-    "cooperative_exponent": 0.6, "cooperative_exponent_error": 0.05, "maximum_at": 0.6,
-    "gamma_over_90": {0.047: "> 60 %", 0.476: "58 %", 0.857: "49 %"},
-    "shift_gain": 10.0, "jamming_duration_ratio": 2.0,
-}
+PAPER_EXPONENT = (0.6, 0.05)  # cooperative regime, (phi/phi_c)^0.6 +- 0.05
+PAPER_GAMMA_OVER_90 = {0.047: "> 60 %", 0.476: "58 %", 0.857: "49 %"}
 
 
 @dataclass(frozen=True)
@@ -159,6 +154,14 @@ def power_law(x: Sequence[float], y: Sequence[float],
     return float(coef[1]), float(math.sqrt(cov[1, 1] * max(1.0, chi2))), float(math.exp(coef[0]))
 
 
+def fit_drift(points: Sequence[Point], lo: float = 0.0,
+              hi: float = math.inf) -> tuple[float, float, float]:
+    """:func:`power_law` of -<v_y> against phi/phi_c over the points with lo <= phi <= hi
+    and a positive drift."""
+    sel = [p for p in points if lo <= p.phi <= hi and p.drift > 0]
+    return power_law([p.phi for p in sel], [p.drift for p in sel], [p.drift_se for p in sel])
+
+
 # ----------------------------------------------------------------------------- figures
 
 def _plt():
@@ -202,8 +205,7 @@ def figure2(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     """Drift speed against phi/phi_c: the three regimes, the cooperative exponent, the maximum."""
     points = sorted(points, key=lambda p: p.phi)
     coop = [p for p in points if DILUTE_END <= p.phi <= JAMMING_START and p.drift > 0]
-    b, b_se, c = power_law([p.phi for p in coop], [p.drift for p in coop],
-                           [p.drift_se for p in coop])
+    b, b_se, c = fit_drift(coop)
     top = max(points, key=lambda p: p.drift)
     dilute = [p for p in points if p.phi < DILUTE_END]
     plt = _plt()
@@ -215,8 +217,8 @@ def figure2(points: list[Point], out: Path) -> tuple[Path, list[str]]:
         xs = np.array([DILUTE_END, JAMMING_START])
         ax.plot(xs, 1e3 * c * xs ** b, "k-", lw=1, label=f"fit: exponent {b:.2f} ± {b_se:.2f}")
         mid = math.sqrt(DILUTE_END * JAMMING_START)
-        ax.plot(xs, 1e3 * c * mid ** b * (xs / mid) ** 0.6, "r:", lw=1.5,
-                label="paper: exponent 0.6")
+        ax.plot(xs, 1e3 * c * mid ** b * (xs / mid) ** PAPER_EXPONENT[0], "r:", lw=1.5,
+                label=f"paper: exponent {PAPER_EXPONENT[0]:g}")
     ax.set(xscale="log", yscale="log", xlabel="phi / phi_c", ylabel="drift speed -<v_y> [mm/s]",
            title="Fig 2: drift speed against fill (5 Hz, 7.5 mm)")
     _errorbar(lin, points, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
@@ -236,7 +238,8 @@ def figure2(points: list[Point], out: Path) -> tuple[Path, list[str]]:
         *[f"| {p.phi:.3g} | {p.spheres} | {p.seeds} | {p.complete} | {_mm(p.drift)} | "
           f"{_mm(p.drift_se)} |" for p in points], "",
         f"- cooperative regime ({DILUTE_END} to {JAMMING_START}, {len(coop)} fills): exponent "
-        f"**{b:.2f} ± {b_se:.2f}** (paper: 0.6 ± 0.05); local exponents "
+        f"**{b:.2f} ± {b_se:.2f}** (paper: {PAPER_EXPONENT[0]:g} ± {PAPER_EXPONENT[1]:g}); "
+        "local exponents "
         + ", ".join(f"{lo:g}-{hi:g}: {_local_exponent(coop, lo, hi)}"
                     for lo, hi in ((DILUTE_END, 0.25), (0.25, JAMMING_START))),
         f"- maximum at phi/phi_c = **{top.phi:.3g}** ({_mm(top.drift)} mm/s; paper: near 0.6)",
@@ -248,9 +251,8 @@ def figure2(points: list[Point], out: Path) -> tuple[Path, list[str]]:
 
 
 def _local_exponent(points: Sequence[Point], lo: float, hi: float) -> str:
-    """The power-law exponent of the points with lo <= phi <= hi, as text."""
-    sel = [p for p in points if lo <= p.phi <= hi]
-    b, b_se, _ = power_law([p.phi for p in sel], [p.drift for p in sel], [p.drift_se for p in sel])
+    """:func:`fit_drift`'s exponent over lo <= phi <= hi, as text."""
+    b, b_se, _ = fit_drift(points, lo, hi)
     return f"{b:.2f} ± {b_se:.2f}" if math.isfinite(b) else "n/a"
 
 
@@ -324,7 +326,7 @@ def figure5(points: list[Point], out: Path) -> tuple[Path, list[str]]:
              "| phi/phi_c | spheres | wall collisions | above 90 deg | ± se (seeds) | paper |",
              "|---|---|---|---|---|---|"]
     for p in points:
-        paper = min(PAPER["gamma_over_90"].items(), key=lambda kv: abs(kv[0] - p.phi))[1]
+        paper = min(PAPER_GAMMA_OVER_90.items(), key=lambda kv: abs(kv[0] - p.phi))[1]
         lines.append(f"| {p.phi:.3g} | {p.spheres} | {int(p.gamma_counts.sum())} | "
                      f"{100 * p.gamma_over_90:.1f} % | {100 * p.gamma_over_90_se:.1f} % | "
                      f"{paper} |")
@@ -391,12 +393,8 @@ def figure7(points: list[Point], out: Path) -> tuple[Path, list[str]]:
         a, b = table[shifts[0]].get(c), table[shifts[-1]].get(c)
         gain = f"{b.drift / a.drift:.3g}" if a and b and a.drift > 0 else "n/a"
         lines.append(f"| {c} | " + " | ".join(cells) + f" | {gain} |")
-    exps = []
-    for s in shifts:
-        coop = [p for p in table[s].values() if p.drift > 0]
-        b, b_se, _ = power_law([p.phi for p in coop], [p.drift for p in coop],
-                               [p.drift_se for p in coop])
-        exps.append(f"d/L = {s:g}: {b:.2f} ± {b_se:.2f}")
+    exps = [f"d/L = {s:g}: {_local_exponent(list(table[s].values()), 0.0, math.inf)}"
+            for s in shifts]
     return png, lines + ["", "- exponent of -<v_y> against phi/phi_c over all fills: "
                          + "; ".join(exps), ""]
 
@@ -462,9 +460,7 @@ def figure2_cells(cells: Mapping[str, list[Point]], out: Path) -> tuple[Path, li
         pos = [p for p in points if p.drift > 0]
         _errorbar(ax, pos, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
                   label=label, fmt="o-", ms=4)
-        coop = [p for p in pos if DILUTE_END <= p.phi <= JAMMING_START]
-        b, b_se, _ = power_law([p.phi for p in coop], [p.drift for p in coop],
-                               [p.drift_se for p in coop])
+        b, b_se, _ = fit_drift(points, DILUTE_END, JAMMING_START)
         top = max(points, key=lambda p: p.drift)
         stopped = sum(1 for p in points if p.phi < DILUTE_END and abs(p.drift) < 2 * p.drift_se)
         dilute = sum(1 for p in points if p.phi < DILUTE_END)
@@ -512,6 +508,7 @@ PLOTS: Mapping[str, tuple[str, Sequence[str], Callable]] = {
                         calibration),
 }
 CELLS = {"w = 20 mm, h = 23.7 mm (standard)": "fig2", "w = 16 mm, h = 25.4 mm": "fig2_w16"}
+FIGURES = (*PLOTS, "fig2_cells", "integrator_check")
 
 
 def make_figures(data: str | Path, out: str | Path | None = None, *,
