@@ -41,7 +41,7 @@ bench-lammps: $(STAMP)
 REPRO := docs/reproduction
 reproduce: $(STAMP)
 	for s in fig2 calibrate_restitution calibrate_others fig2_table1 fig2_w20_table1 \
-		calibrate_width fig4 fig5 fig6 fig7 undamped; do \
+		calibrate_width calibrate_dilute fig4 fig5 fig6 fig6_fine fig7 undamped; do \
 		$(BIN)/sawtooth-twin sweep $$s --out $(REPRO)/$$s.csv || exit 1; done
 	$(BIN)/sawtooth-twin sweep integrator_check --out $(REPRO)/integrator_check_gear5.csv
 	$(BIN)/sawtooth-twin sweep integrator_check --method verlet --dt 2e-4 \

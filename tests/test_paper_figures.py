@@ -4,6 +4,7 @@ spec builds scenes the engine accepts."""
 import csv
 import json
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -179,3 +180,19 @@ def test_calibration_candidates_select_runs_of_committed_specs():
         assert any(all(v.get(k) == x for k, x in select.items()) for v in values), label
     walls = [paper._wall_e(label) for label in paper.CALIBRATION]
     assert [e for e in walls if e is not None] == [0.09, 0.3, 0.5, 0.65, 0.8]
+
+
+def test_dilute_calibration_counts_the_stuck_seeds(small_sweep, tmp_path):
+    spec_path, csv_path, _ = small_sweep
+    base = paper.pool(paper.load_runs(str(spec_path), csv_path)[0], ("particles.count",))[0]
+    # three seeds each: at e_w = 0.5 two are stuck (slower than STUCK_DRIFT), at 0.65 none
+    seeds = {0.5: (3e-3, 1e-7, -2e-5), 0.65: (2e-3, 3e-3, -2e-3)}
+    points = [replace(base, values={"contacts.wall.restitution": e, "particles.count": 1},
+                      seeds=3, seed_drifts=d, drift=float(np.mean(d)), drift_se=1e-4)
+              for e, d in seeds.items()]
+    png, lines = paper.dilute_calibration(points, tmp_path)
+    assert png.stat().st_size > 10_000
+    rows = {line.split("|")[1].strip(): line.split("|")[2] for line in lines
+            if line.startswith("| 0.")}
+    assert rows["0.5"].strip().endswith("(2/3)") and rows["0.65"].strip().endswith("(0/3)")
+    assert rows["0.5"].strip().startswith(paper._mm(np.mean(seeds[0.5])))

@@ -1,17 +1,18 @@
-# Why Fig 5's fractions are below the paper's: which side-wall contacts count as collisions.
+# How Fig 5's fractions depend on which side-wall contacts count as collisions.
 #   .venv/bin/python docs/reproduction/gamma_by_contact_duration.py      (about 2 minutes)
 """The fraction of side-wall contacts leaving with gamma > 90 deg (moving with the drift), for
 all contacts and for those shorter than a few limits, at Fig 5's fills (6.4 Hz, 7.5 mm; one
 seed, 60 s, the first 10 s left out; the Fig 5 spec's integrator). A head-on sphere-wall
-collision with Table I's wall damping lasts 13-16 ms at 0.2-0.02 m/s (reports/reference.py);
-much longer contacts are spheres held against a wall by the drive or by their neighbours."""
+collision of the standard scene lasts 6.8-10.5 ms at 0.2-0.02 m/s (`sawtooth-twin contacts
+standard`); much longer contacts are spheres held against a wall by the drive or by their
+neighbours."""
 import numpy as np
 
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.observables import post_collision_angles
 from sawtooth_twin.sweep import apply_changes, load_spec
 
-LIMITS = (0.01, 0.015, 0.02, 0.03, 0.05)  # [s]
+LIMITS = (0.012, 0.02, 0.03, 0.05)  # [s]
 WARMUP, DURATION = 10.0, 60.0  # [s]
 
 spec = load_spec("config/sweeps/fig5.yaml")

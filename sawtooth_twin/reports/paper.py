@@ -73,7 +73,8 @@ class Point:
     GAMMA_BINS; contact_count: finished collisions per seed; wall_rate: side-wall collisions per
     sphere and simulated second after the warm-up; complete: runs that reached their laps (or
     their fixed duration); passage_width [m]; faces: FaceShare by face name, None when a run
-    of the point lacks the per-face columns (a CSV from before they existed)."""
+    of the point lacks the per-face columns (a CSV from before they existed); seed_drifts:
+    each seed's -<v_y> [m/s]."""
     values: dict
     phi: float
     spheres: int
@@ -90,6 +91,7 @@ class Point:
     wall_rate: float
     passage_width: float
     faces: dict | None = None
+    seed_drifts: tuple = ()
 
 
 def load_runs(spec_name: str, csv_path: str | Path) -> tuple[list[Run], int]:
@@ -151,7 +153,8 @@ def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
             gamma_over_90=gamma_over_90, gamma_over_90_se=g90_se, gamma_counts=counts,
             wall_rate=float(counts.sum() / sum(int(r.row["spheres"]) * r.observed
                                                for r in group)),
-            passage_width=group[0].passage_width, faces=_face_shares(group, int(counts.sum()))))
+            passage_width=group[0].passage_width, faces=_face_shares(group, int(counts.sum())),
+            seed_drifts=tuple(-r.number("drift_speed") for r in group)))
     return points
 
 
@@ -228,8 +231,9 @@ def _mm(v: float) -> str:
 
 
 def _errorbar(ax, points: Sequence[Point], x: Callable[[Point], float], y: Callable[[Point], float],
-              se: Callable[[Point], float], *, label: str, scale: float = 1e3, **kw) -> None:
-    """One series; points whose runs did not all finish their laps get open markers."""
+              se: Callable[[Point], float], *, label: str, scale: float = 1e3, **kw) -> Any:
+    """One series (matplotlib's ErrorbarContainer returned); points whose runs did not all
+    finish their laps get open markers."""
     line = ax.errorbar([x(p) for p in points], [scale * y(p) for p in points],
                        yerr=[scale * se(p) for p in points], capsize=2, label=label, **kw)
     colour = line[0].get_color()
@@ -237,6 +241,7 @@ def _errorbar(ax, points: Sequence[Point], x: Callable[[Point], float], y: Calla
     if open_:
         ax.plot([x(p) for p in open_], [scale * y(p) for p in open_], "o", mfc="white",
                 color=colour, zorder=5)
+    return line
 
 
 def _regimes(ax) -> None:
@@ -453,10 +458,22 @@ def _pct(x: float) -> str:
 
 def figure6(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     """Drift speed against amplitude for three fills, half the passage width marked."""
+    return _amplitude_figure(points, out / "fig6_drift_vs_amplitude.png",
+                             "Fig 6: drift speed against amplitude")
+
+
+def figure6_fine(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """Fig 6 on a finer amplitude grid with longer runs (spec fig6_fine)."""
+    return _amplitude_figure(points, out / "fig6_fine.png",
+                             "Fig 6, finer amplitude grid and longer runs")
+
+
+def _amplitude_figure(points: list[Point], png: Path, title: str) -> tuple[Path, list[str]]:
+    """Drift speed against amplitude, one line per fill, half the passage width marked."""
     fills = sorted({p.values["particles.fill"] for p in points})
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    lines = ["## Fig 6: drift speed against amplitude (f = 5 Hz)", "",
+    lines = [f"## {title} (f = 5 Hz)", "",
              "| phi/phi_c | A [mm] | -<v_y> [mm/s] | ± se | runs done 4 laps |",
              "|---|---|---|---|---|"]
     for fill in fills:
@@ -473,11 +490,10 @@ def figure6(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     ax.annotate("half the passage width", (half, 0), textcoords="offset points", xytext=(3, 5),
                 fontsize=7, color="grey")
     ax.axhline(0, color="k", lw=0.6)
-    ax.set(xlabel="amplitude A [mm]", ylabel="-<v_y> [mm/s]",
-           title="Fig 6: drift speed against amplitude (5 Hz)")
+    ax.set(xlabel="amplitude A [mm]", ylabel="-<v_y> [mm/s]", title=f"{title} (5 Hz)")
     ax.grid(True, alpha=0.25)
     ax.legend(fontsize=8)
-    return _save(fig, out / "fig6_drift_vs_amplitude.png"), lines + [
+    return _save(fig, png), lines + [
         "", f"- half the passage width: {half:g} mm", ""]
 
 
@@ -564,6 +580,53 @@ def calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=8)
     return _save(fig, out / "calibrate_width.png"), lines + [""]
+
+
+STUCK_DRIFT = 1e-4  # [m/s]: a run slower than this moved under half a cell (78 mm) in 300 s
+
+
+def dilute_calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+    """The dilute drift against the wall restitution, one line per sphere count, each seed
+    shown; a seed below STUCK_DRIFT counts as stuck in a wall orbit."""
+    counts = sorted({p.values["particles.count"] for p in points})
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    table: dict[float, dict[int, Point]] = {}
+    for c in counts:
+        series = sorted((p for p in points if p.values["particles.count"] == c),
+                        key=lambda p: p.values["contacts.wall.restitution"])
+        e = [p.values["contacts.wall.restitution"] for p in series]
+        bars = _errorbar(ax, series, lambda p: p.values["contacts.wall.restitution"],
+                         lambda p: p.drift, lambda p: p.drift_se,
+                         label=f"{c} sphere{'s' * (c > 1)} (phi/phi_c = {series[0].phi:.3g})",
+                         fmt="o-", ms=4)
+        for x, p in zip(e, series):
+            ax.plot([x] * len(p.seed_drifts), [1e3 * d for d in p.seed_drifts], ".",
+                    color=bars[0].get_color(), alpha=0.5, ms=3)
+            table.setdefault(x, {})[c] = p
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set(xlabel="wall restitution e_w at 0.1 m/s", ylabel="-<v_y> [mm/s]",
+           title="Dilute drift against e_w (16 mm cell; dots: seeds)")
+    ax.grid(True, alpha=0.25)
+    ax.legend(fontsize=8)
+    png = _save(fig, out / "calibrate_dilute.png")
+    lines = ["## The dilute drift against the wall restitution (16 mm cell, A = 7.5 mm, "
+             "f = 5 Hz)", "",
+             f"-<v_y> [mm/s] ± se over seeds; in brackets the seeds slower than "
+             f"{_mm(STUCK_DRIFT)} mm/s (stuck in a wall orbit)", "",
+             "| e_w | " + " | ".join(f"{c} sphere{'s' * (c > 1)}" for c in counts) + " |",
+             "|---|" + "---|" * len(counts)]
+    for x in sorted(table):
+        cells = []
+        for c in counts:
+            p = table[x].get(c)
+            if p is None:
+                cells.append("")
+                continue
+            stuck = sum(abs(d) < STUCK_DRIFT for d in p.seed_drifts)
+            cells.append(f"{_mm(p.drift)} ± {_mm(p.drift_se)} ({stuck}/{p.seeds})")
+        lines.append(f"| {x:g} | " + " | ".join(cells) + " |")
+    return png, lines + [""]
 
 
 def figure2_calibration(series: Mapping[str, list[Point]], out: Path) -> tuple[Path, list[str]]:
@@ -655,12 +718,15 @@ PLOTS: Mapping[str, tuple[str, Sequence[str], Callable]] = {
     "fig4": ("fig4", ("channel.alpha_deg",), figure4),
     "fig5": ("fig5", ("particles.fill",), figure5),
     "fig6": ("fig6", ("particles.fill", "drive.amplitude"), figure6),
+    "fig6_fine": ("fig6_fine", ("particles.fill", "drive.amplitude"), figure6_fine),
     "fig7": ("fig7", ("channel.shift", "particles.count"), figure7),
     "undamped": ("undamped", ("particles.count", "contacts.particle.gamma_n",
                               "contacts.wall.restitution"), undamped),
     "calibrate_width": ("calibrate_width", ("channel.passage_width", "channel.depth",
                                             "particles.count"),
                         calibration),
+    "calibrate_dilute": ("calibrate_dilute", ("contacts.wall.restitution", "particles.count"),
+                         dilute_calibration),
 }
 # Fig 2 of each calibration candidate: label -> (CSV stem, {swept key: value} selecting its runs).
 # Labels starting "e_w = " form the wall series (16 mm cell, Table I's spheres).
