@@ -9,7 +9,8 @@ scene: standard
 set:
   particles.initial_speed: 0.1
   integrator.method: verlet
-  integrator.dt: 1.5e-4            # 2e-4 s is past the stability limit at 17.5 and 20 mm
+  integrator.dt: 1.5e-4            # chosen when 2e-4 s was past the limit at 17.5-20 mm under
+                                   # the literal wall damping (now the limit is 5.6e-4 s at 20 mm)
 grid:
   particles.fill: [0.06, 0.3, 0.8]
   drive.amplitude: [0.0025, 0.005, 0.0075, 0.01, 0.0125, 0.015, 0.0175, 0.02]

@@ -1,6 +1,6 @@
 # An example of contacts given by restitution (docs/contacts/README.md): the standard scene
-# with e = 0.9 between spheres and e = 0.65 against the walls, both at 0.1 m/s. Illustrative
-# values, not a calibration of the twin.
+# with the spheres given by restitution too: e = 0.9 between spheres (steel on steel) and the
+# standard's e = 0.65 against the walls, both at 0.1 m/s.
 seed: 0
 particles: {radius: 0.006, density: 7870.0, fill: 0.6, tracer_fraction: 0.1}
 contacts:
@@ -11,8 +11,8 @@ drive: {amplitude: 0.0075, frequency: 5.0}
 channel:
   shape: sawtooth
   cells: 10
-  passage_width: 0.020
-  depth: 0.0237
+  passage_width: 0.016
+  depth: 0.0254
   alpha_deg: 0.0
   beta_deg: 72.0
   shift: 0.0
