@@ -1,7 +1,7 @@
 """Calibrate the standard sawtooth cell: passage width w and tooth depth h such that a dense
 packing of one cell holds the paper's maximum filling of 21 spheres (PHYSICS.md, "Geometry").
 
-R = 6 mm, beta = 72 deg, alpha = 0, shift 0. The count is the one ``sawtooth_twin.packing``
+R = 6 mm, beta = 72 deg, alpha = 0, shift 0. The count is the one ``sawtooth_twin.engine.packing``
 finds (the engine's ``max_per_cell``). Packing fixes the depth for a given passage width, not the
 width: each width in ``--widths`` (15-20 mm: the passage must stay wider than a sphere) gets its
 own depth. Which width the standard scene uses is decided by the dynamics (config/sweeps/
@@ -35,9 +35,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
-from sawtooth_twin import packing  # noqa: E402
-from sawtooth_twin.geometry import _build_walls, wall_clearance  # noqa: E402
-from sawtooth_twin.scene import Channel  # noqa: E402
+from sawtooth_twin.engine import packing  # noqa: E402
+from sawtooth_twin.engine.geometry import _build_walls, wall_clearance  # noqa: E402
+from sawtooth_twin.engine.scene import Channel  # noqa: E402
 
 R = 6e-3  # [m]
 BETA = math.radians(72.0)

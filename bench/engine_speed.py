@@ -36,7 +36,7 @@ from bench.cpu import cpu_model  # noqa: E402
 from bench.stages import PARTS, stage_seconds  # noqa: E402
 from sawtooth_twin import Scene, Simulator  # noqa: E402
 from sawtooth_twin.resources import find_scene  # noqa: E402
-from sawtooth_twin.simulator import compiled_kernel  # noqa: E402
+from sawtooth_twin.engine.simulator import compiled_kernel  # noqa: E402
 
 OUT = ROOT / "docs" / "benchmarks"
 

@@ -3,8 +3,8 @@
 Public API: :class:`Scene`, :class:`Simulator`, :class:`SceneError`, :class:`SimulationUnstable`.
 """
 from .errors import SceneError, SimulationUnstable
-from .scene import Scene
-from .simulator import Simulator
+from .engine.scene import Scene
+from .engine.simulator import Simulator
 
 __all__ = ["Scene", "Simulator", "SceneError", "SimulationUnstable"]
 __version__ = "0.1.0"

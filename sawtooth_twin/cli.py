@@ -11,10 +11,10 @@ from tqdm import tqdm
 
 from . import demo
 from .errors import SceneError, SimulationUnstable
-from .geometry import FACES
+from .engine.geometry import FACES
 from .resources import find_scene
-from .scene import Scene
-from .simulator import Simulator
+from .engine.scene import Scene
+from .engine.simulator import Simulator
 
 
 def _simulate(args: argparse.Namespace) -> int:

@@ -47,7 +47,7 @@ from . import __version__, qos, ros_main
 from .errors import SceneError, SimulationUnstable
 from .recording import McapRecorder
 from .resources import find_scene
-from .scene import Scene
+from .engine.scene import Scene
 from .twin import (COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, Frame, Twin,
                    checked_value, with_drive)
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .reader import Recording, RecordingError
-from .scene import Scene
+from .engine.scene import Scene
 from .twin import CommandRejected, Twin, with_drive
 
 DRIVE_TOPICS = ("/shaker/amplitude", "/shaker/frequency")

@@ -86,11 +86,11 @@ import numpy as np
 import yaml
 
 from .errors import SceneError, SimulationUnstable
-from .geometry import FACES
+from .engine.geometry import FACES
 from .resources import config_dirs, find_scene
-from .scene import Scene
-from .scene import YamlLoader as SceneLoader  # YAML 1.2 floats (1.0e4) exactly as scene files
-from .simulator import Simulator
+from .engine.scene import Scene
+from .engine.scene import YamlLoader as SceneLoader  # YAML 1.2 floats (1.0e4) exactly as scene files
+from .engine.simulator import Simulator
 
 # per face of the side walls: collisions that ended on it, and the fraction above 90 deg
 FACE_COLUMNS = tuple(f"{c}_{f}" for f in FACES for c in ("wall_collisions", "gamma_over_90"))

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.kernels.contact import hertz_energy, hertz_force
+from sawtooth_twin.engine.kernels.contact import hertz_energy, hertz_force
 
 from conftest import MASS, R, TABLE_I, scene_dict
 
@@ -103,8 +103,8 @@ def test_undamped_gas_conserves_energy(rng, method, bound):
 def test_undamped_sawtooth_conserves_energy(rng):
     """Walls with corners and tips: every vertex contact is counted once, and the wall force
     is conservative (energy bound with the independent brute-force energy above)."""
-    from sawtooth_twin.geometry import channel_geometry
-    from sawtooth_twin.scene import Channel
+    from sawtooth_twin.engine.geometry import channel_geometry
+    from sawtooth_twin.engine.scene import Channel
     ch = Channel(shape="sawtooth", cells=3, passage_width=0.016, depth=0.03,
                  beta=math.radians(72))
     geom = channel_geometry(ch, R)

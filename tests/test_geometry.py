@@ -5,9 +5,9 @@ import numba
 import numpy as np
 import pytest
 
-from sawtooth_twin.geometry import channel_geometry, wall_list_reach
-from sawtooth_twin.kernels.walls import build_wall_items, wall_item_forces
-from sawtooth_twin.scene import Channel
+from sawtooth_twin.engine.geometry import channel_geometry, wall_list_reach
+from sawtooth_twin.engine.kernels.walls import build_wall_items, wall_item_forces
+from sawtooth_twin.engine.scene import Channel
 
 from conftest import R
 

@@ -23,7 +23,7 @@ from bench.lammps.analysis import (Snapshot, contact_codes, pair_row,  # noqa: E
 from bench.lammps.engine_side import engine_snapshots  # noqa: E402
 from bench.lammps.lammps_side import run_lammps  # noqa: E402
 from bench.lammps.workload import Workload  # noqa: E402
-from sawtooth_twin.kernels.contact import hertz_force  # noqa: E402
+from sawtooth_twin.engine.kernels.contact import hertz_force  # noqa: E402
 
 needs_lmp = pytest.mark.skipif(
     shutil.which("lmp") is None,

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin import neighbours, simulator
-from sawtooth_twin.kernels.cell_list import build_neighbours
-from sawtooth_twin.neighbours import NeighbourList
+from sawtooth_twin.engine import neighbours, simulator
+from sawtooth_twin.engine.kernels.cell_list import build_neighbours
+from sawtooth_twin.engine.neighbours import NeighbourList
 
 from conftest import R, scene_dict
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.observables import (contact_durations, drift_velocity, mean_estimate,
+from sawtooth_twin.engine.observables import (contact_durations, drift_velocity, mean_estimate,
                                        post_collision_angles)
 
 from conftest import ROOT

@@ -1,4 +1,4 @@
-"""The dense packing of one cell (sawtooth_twin.packing), checked by brute force here.
+"""The dense packing of one cell (sawtooth_twin.engine.packing), checked by brute force here.
 
 The checks below do not use the packer's helpers: pair distances are computed over explicitly
 tiled neighbour cells, and clearances with the geometry's own ``wall_clearance`` on a long
@@ -12,9 +12,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sawtooth_twin import SceneError, packing
-from sawtooth_twin.geometry import _build_walls, wall_clearance
-from sawtooth_twin.scene import Channel, Scene
+from sawtooth_twin import SceneError
+from sawtooth_twin.engine import packing
+from sawtooth_twin.engine.geometry import _build_walls, wall_clearance
+from sawtooth_twin.engine.scene import Channel, Scene
 
 from conftest import ROOT
 

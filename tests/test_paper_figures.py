@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
-from sawtooth_twin import Scene, stability
+from sawtooth_twin import Scene
+from sawtooth_twin.engine import limits as stability
 from sawtooth_twin.reports import paper
 from sawtooth_twin.sweep import csv_cell, load_spec, run_one
 

@@ -6,9 +6,9 @@ import numba
 import pytest
 
 from sawtooth_twin import Scene
-from sawtooth_twin.jit import JIT_OPTIONS
-from sawtooth_twin.plan import Plan
-from sawtooth_twin.simulator import Simulator, compiled_kernel
+from sawtooth_twin.engine.kernels.jit import JIT_OPTIONS
+from sawtooth_twin.engine.plan import Plan
+from sawtooth_twin.engine.simulator import Simulator, compiled_kernel
 
 from conftest import scene_dict
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from sawtooth_twin.proximity import closest_pair
+from sawtooth_twin.engine.proximity import closest_pair
 
 
 def brute(points, cutoff, period):

@@ -97,7 +97,7 @@ STANDARD = ROOT / "config" / "scenes" / "standard.yaml"
 
 def standard_with(**changes) -> dict:
     """The standard scene as a dict, with dotted keys set (None deletes)."""
-    from sawtooth_twin.scene import load_yaml
+    from sawtooth_twin.engine.scene import load_yaml
     from sawtooth_twin.sweep import apply_changes
 
     return apply_changes(load_yaml(STANDARD.read_text(), source="standard"), changes)
@@ -151,7 +151,7 @@ def test_engine_limits_are_refused_naming_key_and_bound(changes, words):
 def test_with_changes_checks_the_same_bounds():
     """Dataclasses given to with_changes (the twin's drive commands, cli overrides) meet the
     same bounds as parsed values."""
-    from sawtooth_twin.scene import ContactLaw, Drive, Integrator
+    from sawtooth_twin.engine.scene import ContactLaw, Drive, Integrator
 
     scene = Scene.from_yaml(STANDARD)
     for block, words in ((dict(drive=Drive(amplitude=1e30, frequency=5.0)), "drive.amplitude"),
@@ -171,7 +171,7 @@ def test_with_changes_checks_the_same_bounds():
 
 def test_the_largest_corridor_builds_quickly_enough_to_run():
     """MAX_CELLS standard cells: the wall lookup is built in O(items); the kernel runs."""
-    from sawtooth_twin.scene import MAX_CELLS
+    from sawtooth_twin.engine.scene import MAX_CELLS
 
     scene = Scene.from_dict(standard_with(**{"channel.cells": MAX_CELLS, "particles.fill": 0.05}))
     sim = Simulator(scene)

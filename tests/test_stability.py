@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, SceneError, Simulator, SimulationUnstable
-from sawtooth_twin.stability import MAX_OVERLAP_FRACTION, max_stable_dt
+from sawtooth_twin.engine.limits import MAX_OVERLAP_FRACTION, max_stable_dt
 
 from conftest import R, scene_dict
 

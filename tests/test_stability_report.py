@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene
-from sawtooth_twin.geometry import channel_geometry
+from sawtooth_twin.engine.geometry import channel_geometry
 from sawtooth_twin.reports.stability import (CASES, OUTCOMES, Result, _max_overlaps, run_case,
                                              run_guarded, standard_scene, write_report)
 from sawtooth_twin.sweep import apply_changes
-from sawtooth_twin.stability import max_stable_dt
+from sawtooth_twin.engine.limits import max_stable_dt
 
 from conftest import ROOT, scene_dict
 
@@ -86,7 +86,7 @@ def test_a_case_past_its_limit_is_killed_as_a_hang():
 
 def test_anything_else_is_failed_not_hidden(monkeypatch):
     """Faults injected into the engine: an unexpected exception, and a NaN no guard caught."""
-    from sawtooth_twin.simulator import Simulator
+    from sawtooth_twin.engine.simulator import Simulator
 
     case, base = replace(BY_NAME["touching_head_on"], duration=0.01), standard_scene()
     run = Simulator.run

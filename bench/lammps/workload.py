@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from sawtooth_twin.scene import Particles
+from sawtooth_twin.engine.scene import Particles
 
 # A lattice site is this much more than one diameter from its neighbours: the start is
 # overlap-free with room for round-off in both codes.

@@ -8,7 +8,7 @@ much longer contacts are spheres held against a wall by the drive or by their ne
 import numpy as np
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.observables import post_collision_angles
+from sawtooth_twin.engine.observables import post_collision_angles
 from sawtooth_twin.sweep import apply_changes, load_spec
 
 LIMITS = (0.01, 0.015, 0.02, 0.03, 0.05)  # [s]

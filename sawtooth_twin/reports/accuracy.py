@@ -127,7 +127,7 @@ def unchecked() -> Iterator[None]:
     check's limit, which the report marks ``checked = false``."""
     from unittest import mock
 
-    from .. import stability
+    from ..engine import limits as stability
 
     with mock.patch.object(stability, "check_scene", lambda scene: None):
         yield
@@ -148,8 +148,8 @@ def _with_integrator(scene: Mapping[str, Any], method: str, dt: float) -> dict:
 
 def scene_limit(scene: Mapping[str, Any], method: str) -> float:
     """The largest dt [s] ``check_scene`` accepts for ``scene`` with ``method``."""
-    from ..scene import Scene
-    from ..stability import max_stable_dt
+    from ..engine.scene import Scene
+    from ..engine.limits import max_stable_dt
 
     return max_stable_dt(Scene.from_dict(_with_integrator(scene, method, 1e-6)))
 
@@ -205,7 +205,7 @@ def collision_cases(base: Mapping[str, Any] | None = None, *,
                     kinds: Sequence[str] = COLLISION_KINDS) -> tuple[CollisionCase, ...]:
     """The single collisions of study a, with the particles and contact laws of ``base``
     (default: the standard scene). speeds [m/s]: approach speeds."""
-    from ..scene import Scene
+    from ..engine.scene import Scene
     from .reference import undamped_hertz_duration
 
     base = standard_scene() if base is None else base
@@ -272,8 +272,8 @@ class CollisionTask:
 
     def run(self) -> dict:
         """{"restitution": [...], "duration": [s, ...] per case, "wall": s, "steps": n}."""
-        from ..scene import Scene
-        from ..simulator import Simulator
+        from ..engine.scene import Scene
+        from ..engine.simulator import Simulator
 
         best, e, tc, steps = math.inf, [], [], 0
         for rep in range(max(1, self.repeats)):
@@ -343,9 +343,9 @@ def trajectory_scene(setup: TrajectorySetup = TRAJECTORY,
     """Study b's scene (without integrator): the standard scene cut to ``setup.cells`` cells
     with ``setup.count`` spheres at sites of the dense packing, velocities drawn uniformly in a
     disc of radius ``setup.speed`` and spins that make them roll (no slip)."""
-    from ..geometry import channel_geometry
-    from ..scene import Scene
-    from ..simulator import initial_positions
+    from ..engine.geometry import channel_geometry
+    from ..engine.scene import Scene
+    from ..engine.simulator import initial_positions
     from ..sweep import apply_changes
 
     base = standard_scene() if base is None else base
@@ -395,8 +395,8 @@ class TrajectoryTask:
 
     def run(self) -> dict:
         """{"positions": (checkpoints, n, 2) [m], "wall": s, "steps": n}."""
-        from ..scene import Scene
-        from ..simulator import Simulator
+        from ..engine.scene import Scene
+        from ..engine.simulator import Simulator
 
         per = round(self.setup.duration / self.setup.checkpoints / self.dt)
         best = math.inf
@@ -532,7 +532,7 @@ def drift_study(dts: Mapping[str, Sequence[float]] | None = None, *,
         dts[ref_m].insert(0, ref_dt)
     limits = {m: scene_limit(scene, m) for m in dts}
     seeds = tuple(range(setup.seeds)) if seeds is None else tuple(seeds)
-    from ..scene import Scene
+    from ..engine.scene import Scene
 
     spheres = Scene.from_dict(_with_integrator(scene, ref_m, ref_dt)).particles.count
     tasks = [DriftTask(m, float(dt), s, scene, setup.duration, setup.warmup,
@@ -660,8 +660,8 @@ def execute(task: Any) -> dict:
 
 def _warm(scene: dict) -> float:
     """Compile (or load) the kernel of ``scene``'s shape in this worker; returns seconds."""
-    from ..scene import Scene
-    from ..simulator import Simulator
+    from ..engine.scene import Scene
+    from ..engine.simulator import Simulator
 
     t0 = time.perf_counter()
     with unchecked():
@@ -671,8 +671,8 @@ def _warm(scene: dict) -> float:
 
 def _shapes(studies: Sequence[Study]) -> list[dict]:
     """One small scene per kernel shape the tasks will need."""
-    from ..plan import Plan
-    from ..scene import Scene
+    from ..engine.plan import Plan
+    from ..engine.scene import Scene
 
     seen, tried, out = set(), set(), []
     for study in studies:

@@ -15,10 +15,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..contact_reference import hertz_collision, undamped_hertz_duration
+from ..engine.contact_reference import hertz_collision, undamped_hertz_duration
 from ..errors import SceneError
 from ..resources import find_scene
-from ..scene import ContactLaw, Scene
+from ..engine.scene import ContactLaw, Scene
 
 SPEEDS = (0.02, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0)  # [m/s] the table's approach speeds
 CURVE_POINTS = 16  # speeds per curve in the PNG (log-spaced over the table's range)

@@ -23,8 +23,8 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from ..errors import SceneError
-from ..geometry import FACES, channel_geometry
-from ..scene import Scene
+from ..engine.geometry import FACES, channel_geometry
+from ..engine.scene import Scene
 from ..sweep import GAMMA_BINS, find_spec, load_spec, read_rows
 
 DILUTE_END = 0.08  # the paper's regime borders in phi/phi_c

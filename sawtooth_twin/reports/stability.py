@@ -154,8 +154,8 @@ CASES: tuple[Case, ...] = (
 
 def build_scene(case: Case, base: Mapping[str, Any]):
     """The case's Scene (raises SceneError like any scene)."""
-    from ..scene import Scene
-    from ..stability import max_stable_dt
+    from ..engine.scene import Scene
+    from ..engine.limits import max_stable_dt
     from ..sweep import apply_changes
 
     data = apply_changes(base, case.changes)
@@ -167,7 +167,7 @@ def build_scene(case: Case, base: Mapping[str, Any]):
 
 def _max_overlaps(sim) -> tuple[float, float]:
     """Largest sphere-sphere and sphere-wall overlap now, as fractions of the diameter."""
-    from ..proximity import closest_pair
+    from ..engine.proximity import closest_pair
 
     d = sim.scene.particles.diameter
     pos = sim.positions
@@ -181,9 +181,9 @@ def _max_overlaps(sim) -> tuple[float, float]:
 
 def run_case(case: Case, base: Mapping[str, Any]) -> Result:
     """Run one case in this process and classify it (never raises)."""
-    from .. import stability
+    from ..engine import limits as stability
     from ..errors import SceneError, SimulationUnstable
-    from ..simulator import Simulator
+    from ..engine.simulator import Simulator
 
     t0 = time.perf_counter()
     out = {"case": case.name, "asked": case.asked, "expected": case.expected, "note": case.note,
@@ -277,7 +277,7 @@ def standard_scene() -> dict:
     import yaml
 
     from ..resources import find_scene
-    from ..scene import YamlLoader as SceneLoader  # YAML 1.2 floats, as scene files are read
+    from ..engine.scene import YamlLoader as SceneLoader  # YAML 1.2 floats, as scene files are read
 
     return yaml.load(find_scene("standard").read_text(), Loader=SceneLoader)
 

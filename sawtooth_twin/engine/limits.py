@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import SimulationUnstable
+from ..errors import SimulationUnstable
 from .scene import Scene
 
 MAX_OVERLAP_FRACTION = 0.25

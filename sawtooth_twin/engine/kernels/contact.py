@@ -7,7 +7,7 @@ form -gamma m_eff v_n with v_n the normal relative velocity).
 """
 import math
 
-from ..jit import inline_kernel, kernel
+from .jit import inline_kernel, kernel
 
 
 @inline_kernel

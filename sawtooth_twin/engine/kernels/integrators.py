@@ -7,7 +7,7 @@ Poeschel & Schwager). verlet (K = 3): velocity Verlet; forces that depend on vel
 v(t) + dt a(t). Where an axis has no force, Gear's corrector shrinks r_3..r_5 geometrically:
 the step kernel flushes what would become subnormal (``fpenv``).
 """
-from ..jit import inline_kernel
+from .jit import inline_kernel
 
 GEAR_ALPHA = (3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0)
 STACK_DEPTH = {"gear5": 6, "verlet": 3}

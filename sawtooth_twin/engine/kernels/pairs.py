@@ -2,7 +2,7 @@
 array."""
 import math
 
-from ..jit import inline_kernel
+from .jit import inline_kernel
 from .contact import hertz_force, minimum_image
 
 

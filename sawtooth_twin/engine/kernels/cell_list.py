@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from ..jit import kernel
+from .jit import kernel
 from .contact import minimum_image
 
 

@@ -3,7 +3,7 @@ and y bin."""
 import math
 from collections import namedtuple
 
-from ..jit import inline_kernel
+from .jit import inline_kernel
 from .contact import hertz_force
 
 WallArrays = namedtuple("WallArrays", [

@@ -14,7 +14,7 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
-from .errors import SceneError
+from ..errors import SceneError
 from .proximity import closest_pair
 
 

@@ -18,7 +18,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .errors import SceneError
+from ..errors import SceneError
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION
 from .scene import Channel

@@ -6,7 +6,7 @@ stack from its translation when it starts to slide.
 """
 import math
 
-from ..jit import inline_kernel, kernel
+from .jit import inline_kernel, kernel
 
 @inline_kernel
 def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg, hold):

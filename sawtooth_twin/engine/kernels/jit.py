@@ -29,9 +29,9 @@ JIT_OPTIONS: dict = {
 
 
 def _cache_dir() -> str:
-    here = Path(__file__).parent
+    here = Path(__file__).parent  # kernels/, this file included
     digest = hashlib.sha256(numba.__version__.encode())
-    for src in sorted([here / "jit.py", *(here / "kernels").glob("*.py")]):
+    for src in sorted(here.glob("*.py")):
         digest.update(src.read_bytes())
     base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
     return str(base / "sawtooth_twin" / f"numba-{digest.hexdigest()[:16]}")

@@ -6,8 +6,8 @@ from typing import Callable
 
 import numpy as np
 
-from . import stability
-from .errors import SceneError, SimulationUnstable
+from . import limits
+from ..errors import SceneError, SimulationUnstable
 from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
 from .kernels import step as step_kernel
 from .kernels.base import slave_rolling_spins
@@ -70,7 +70,7 @@ class Simulator:
 
     def __init__(self, scene: Scene, *, observe: bool = True, flush_subnormals: bool = True,
                  sample_interval: float = 0.01) -> None:
-        stability.check_scene(scene)
+        limits.check_scene(scene)
         self.scene = scene
         self.plan = Plan.of(scene, observe=observe, flush=flush_subnormals)
         self.geometry = (channel_geometry(scene.channel, scene.particles.radius)
@@ -148,8 +148,8 @@ class Simulator:
             k_w=wc.k_n if wc else 0.0, gamma_mw=wc.gamma_n * p.mass if wc else 0.0,
             mu_s_mg=base.mu_s * p.mass * base.gravity if base else 0.0,
             mu_d_mg=base.mu_d * p.mass * base.gravity if base else 0.0,
-            max_overlap=stability.MAX_OVERLAP_FRACTION * p.diameter,
-            vmax_dt2=(stability.runaway_speed(scene) * self.dt) ** 2,
+            max_overlap=limits.MAX_OVERLAP_FRACTION * p.diameter,
+            vmax_dt2=(limits.runaway_speed(scene) * self.dt) ** 2,
             cutoff=p.diameter + skin, half_skin2=(0.5 * skin) ** 2,
             inv_bin=1.0 / geom.walls.bin_size if geom else 0.0,
             wall_reach=wall_list_reach(p.radius),
@@ -235,7 +235,7 @@ class Simulator:
                 raise SceneError(f"drive.{name} = {value!r} is outside the allowed range [0, inf)")
         scene = self.scene.with_changes(
             drive=Drive(amplitude=float(amplitude), frequency=float(frequency)))
-        stability.check_scene(scene)
+        limits.check_scene(scene)
         phase = math.fmod(self.drive_phase(), 2 * math.pi)
         self._drive[:] = amplitude, 2 * math.pi * frequency, phase, self.step_count
         self.scene = scene  # the runaway guard scales with the drive
@@ -306,10 +306,10 @@ class Simulator:
         if status == step_kernel.OVERLAP:
             d = self.scene.particles.diameter
             return (f"overlap of {value:.3g} m = {100 * value / d:.0f} % of the diameter {where} "
-                    f"(allowed: {100 * stability.MAX_OVERLAP_FRACTION:.0f} %); the contacts are "
+                    f"(allowed: {100 * limits.MAX_OVERLAP_FRACTION:.0f} %); the contacts are "
                     f"too soft or dt too large (largest dt resolving the contacts: "
-                    f"{stability.max_stable_dt(self.scene):.3g} s)")
-        limit = stability.runaway_speed(self.scene)
+                    f"{limits.max_stable_dt(self.scene):.3g} s)")
+        limit = limits.runaway_speed(self.scene)
         digits = next(n for n in (3, 6, 9, 17) if f"{value:.{n}g}" != f"{limit:.{n}g}")
         return (f"runaway energy {where}: speed {value:.{digits}g} m/s exceeds "
                 f"{limit:.{digits}g} m/s")

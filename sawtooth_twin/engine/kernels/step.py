@@ -7,7 +7,7 @@ neighbour-list rebuild. It stops early with a status the Python wrapper acts on.
 import math
 from collections import namedtuple
 
-from ..jit import inline_kernel, kernel
+from .jit import inline_kernel, kernel
 from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
 from .cell_list import build_neighbours
 from .fpenv import FLUSH, FTZ_DAZ, read_mxcsr, write_mxcsr

@@ -35,7 +35,7 @@ import scipy
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
-from .errors import SceneError
+from ..errors import SceneError
 from .proximity import closest_pair
 from .scene import Channel
 
