@@ -34,8 +34,8 @@ setup(
     entry_points={
         "console_scripts": [
             "sawtooth-twin = sawtooth_twin.cli:main",
-            "twin_node = sawtooth_twin.node:main",
-            "shaker_commander = sawtooth_twin.commander:main",
+            "twin_node = sawtooth_twin.ros.node:main",
+            "shaker_commander = sawtooth_twin.ros.commander:main",
         ],
     },
 )

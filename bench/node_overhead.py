@@ -41,7 +41,7 @@ from rclpy.parameter import Parameter  # noqa: E402
 
 from bench.cpu import cpu_model  # noqa: E402
 from msg_adapters import diagnostic_statuses  # noqa: E402
-from sawtooth_twin.node import TwinNode  # noqa: E402
+from sawtooth_twin.ros.node import TwinNode  # noqa: E402
 
 OUT = ROOT / "docs" / "benchmarks"
 
@@ -126,7 +126,7 @@ def paced_run(seconds: float, rate: float) -> dict:
     probe.create_subscription(DiagnosticArray, "/diagnostics",
                               lambda m: got.extend(s.values for s in diagnostic_statuses(m)), 50)
     proc = subprocess.Popen(
-        [sys.executable, "-m", "sawtooth_twin.node", "--ros-args", "-p", "real_time_factor:=1.0",
+        [sys.executable, "-m", "sawtooth_twin.ros.node", "--ros-args", "-p", "real_time_factor:=1.0",
          "-p", f"publish_rate:={rate}", "-p", f"duration:={seconds}"], cwd=ROOT,
         stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     try:

@@ -218,11 +218,11 @@ def _add_node(sub) -> None:
     ``recover``: a recording cut short made complete."""
 
     def node(args: argparse.Namespace) -> int:
-        from .node import main as node_main
+        from .ros.node import main as node_main
         return node_main([sys.argv[0], *args.ros_args])
 
     def commander(args: argparse.Namespace) -> int:
-        from .commander import main as commander_main
+        from .ros.commander import main as commander_main
         return commander_main([sys.argv[0], *args.ros_args])
 
     def verify(args: argparse.Namespace) -> int:

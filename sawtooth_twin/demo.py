@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .profiles import load_profile
+from .ros.profiles import load_profile
 from .resources import find_profile
 
 
@@ -63,12 +63,12 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
     py = sys.executable
     load_profile(find_profile(profile))  # a bad profile fails here, before anything starts
     twin = subprocess.Popen(
-        [py, "-m", "sawtooth_twin.node", "--ros-args", *rig_arguments(namespace),
+        [py, "-m", "sawtooth_twin.ros.node", "--ros-args", *rig_arguments(namespace),
          "-p", f"scene:={scene}",
          "-p", f"duration:={duration}", "-p", f"record:={mcap}", "-p", "real_time_factor:=0.0"],
         env=env)
     commander = subprocess.Popen(
-        [py, "-m", "sawtooth_twin.commander", "--ros-args", *rig_arguments(namespace),
+        [py, "-m", "sawtooth_twin.ros.commander", "--ros-args", *rig_arguments(namespace),
          "-p", f"profile:={profile}",
          "-p", "use_sim_time:=true"], env=env)
     try:

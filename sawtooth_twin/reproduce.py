@@ -18,7 +18,7 @@ import numpy as np
 
 from .reader import Recording, RecordingError
 from .engine.scene import Scene
-from .twin import CommandRejected, Twin, with_drive
+from .ros.twin import CommandRejected, Twin, with_drive
 
 DRIVE_TOPICS = ("/shaker/amplitude", "/shaker/frequency")
 

@@ -27,8 +27,8 @@ from std_srvs.srv import SetBool, Trigger
 from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
-from sawtooth_twin import qos
-from sawtooth_twin.node import TwinNode
+from sawtooth_twin.ros import interface as qos
+from sawtooth_twin.ros.node import TwinNode
 from sawtooth_twin.reproduce import reproduce
 
 from conftest import ROOT
@@ -231,10 +231,10 @@ def test_twin_and_commander_programs_over_the_graph(context, tmp_path):
     """twin_node paced to the wall clock with a shaker_commander: the probe gets poses at the
     rate, the commands reach the twin and the recording, and the run ends at its duration."""
     mcap = tmp_path / "x.mcap"
-    twin = ros_program("sawtooth_twin.node", "--params-file", str(ROOT / "config/twin.yaml"),
+    twin = ros_program("sawtooth_twin.ros.node", "--params-file", str(ROOT / "config/twin.yaml"),
                        "-r", "__ns:=/xp", "-p", "duration:=6.0", "-p", "publish_rate:=20.0",
                        "-p", f"record:={mcap}")
-    commander = ros_program("sawtooth_twin.commander", "-r", "__ns:=/xp", "-p",
+    commander = ros_program("sawtooth_twin.ros.commander", "-r", "__ns:=/xp", "-p",
                             "profile:=sweep", "-p", "use_sim_time:=true")
     probe = Probe("/xp", context)
     ex = SingleThreadedExecutor(context=context)
@@ -278,7 +278,7 @@ def test_a_bad_parameter_at_start_is_one_line_and_exit_2():
     """Row 2 of issue 11 at start: a value out of range (an integer, as typed, included) or of
     the wrong type ends twin_node with status 2 and one line naming it, before the scene is
     built. (The programs run side by side.)"""
-    programs = [ros_program("sawtooth_twin.node", *args) for args, _ in BAD_AT_START]
+    programs = [ros_program("sawtooth_twin.ros.node", *args) for args, _ in BAD_AT_START]
     try:
         outs = [p.communicate(timeout=120)[0] for p in programs]
     finally:
@@ -295,7 +295,7 @@ def test_a_bad_parameter_at_start_is_one_line_and_exit_2():
 def test_existing_recording_is_not_overwritten(tmp_path):
     mcap = tmp_path / "keep.mcap"
     mcap.write_bytes(b"precious")
-    p = ros_program("sawtooth_twin.node", "-p", f"record:={mcap}")
+    p = ros_program("sawtooth_twin.ros.node", "-p", f"record:={mcap}")
     out = p.communicate(timeout=60)[0]
     assert p.returncode == 2 and "overwrite" in out
     assert mcap.read_bytes() == b"precious"

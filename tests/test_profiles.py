@@ -1,7 +1,7 @@
 """Drive profiles of the shaker commander: the shipped files and every refusal."""
 import pytest
 
-from sawtooth_twin.profiles import Command, ProfileError, load_profile, parse_profile
+from sawtooth_twin.ros.profiles import Command, ProfileError, load_profile, parse_profile
 from sawtooth_twin.resources import find_profile
 
 

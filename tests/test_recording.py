@@ -34,7 +34,9 @@ from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
-from sawtooth_twin.recording import McapRecorder, message_definition, qos_metadata, type_hash
+from sawtooth_twin.ros.recorder import McapRecorder, message_definition, qos_metadata, type_hash
+
+from conftest import ROOT
 
 with warnings.catch_warnings():  # the module warns that it is deprecated, on import
     warnings.simplefilter("ignore", DeprecationWarning)
@@ -345,7 +347,7 @@ WRITER = textwrap.dedent("""
     import sys, time
     from rclpy.qos import QoSProfile
     from std_msgs.msg import Float64
-    from sawtooth_twin.recording import McapRecorder
+    from sawtooth_twin.ros.recorder import McapRecorder
 
     # 1 MiB chunks never fill here: only the timed flushes end chunks.
     rec = McapRecorder(sys.argv[1], chunk_size=1 << 20, flush_interval=0.05)
@@ -362,8 +364,10 @@ WRITER = textwrap.dedent("""
 def test_sigkilled_writer_leaves_every_flushed_message(tmp_path):
     script, path = tmp_path / "writer.py", tmp_path / "killed.mcap"
     script.write_text(WRITER)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(  # this tree's code, not an install
+        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])])}
     proc = subprocess.Popen([sys.executable, str(script), str(path)], stdout=subprocess.PIPE,
-                            text=True)
+                            text=True, cwd=ROOT, env=env)
     try:
         flushed, first, give_up = 0, None, time.monotonic() + 30.0  # start-up included
         while first is None or time.monotonic() - first < 1.5:  # then write 1.5 s more

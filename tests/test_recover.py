@@ -32,7 +32,7 @@ def cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
 def killed(tmp_path_factory) -> Path:
     """A recording of twin_node (as fast as it can, so it has many chunks) cut by SIGKILL."""
     mcap = tmp_path_factory.mktemp("killed") / "run.mcap"
-    p = subprocess.Popen([sys.executable, "-m", "sawtooth_twin.node", "--ros-args", "-r",
+    p = subprocess.Popen([sys.executable, "-m", "sawtooth_twin.ros.node", "--ros-args", "-r",
                           "__ns:=/killed", "-p", "real_time_factor:=0", "-p",
                           f"record:={mcap}"], cwd=ROOT, env=dict(os.environ),
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -337,7 +337,7 @@ KILLED_WRITER = textwrap.dedent("""
     from rclpy.qos import QoSProfile
     from sensor_msgs.msg import PointCloud2
     import msg_adapters as ma
-    from sawtooth_twin.recording import McapRecorder
+    from sawtooth_twin.ros.recorder import McapRecorder
 
     R, N, T0, DT = {R!r}, {N!r}, {T0!r}, {DT!r}
     IDS, TRACER_IDS = np.array({ids!r}), {tracers!r}
@@ -439,7 +439,7 @@ def test_truncated_clean_file_replays_what_is_complete(tmp_path, where):
     from sensor_msgs.msg import PointCloud2
     from std_msgs.msg import Float64
 
-    from sawtooth_twin.recording import McapRecorder
+    from sawtooth_twin.ros.recorder import McapRecorder
 
     full, frames = tmp_path / "full.mcap", 12
     tracers = np.isin(IDS, list(TRACER_IDS))

@@ -36,7 +36,7 @@ from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
 import msg_adapters as ma
-from sawtooth_twin import qos
+from sawtooth_twin.ros import interface as qos
 
 from conftest import ROOT
 
@@ -169,14 +169,14 @@ def rigs(tmp_path_factory):
     # Integers for float parameters, as everyone types them; duration bounds a leaked run.
     common = ["-r", "/clock:=clock", "-p", "real_time_factor:=1", "-p", "duration:=600"]
     programs = {
-        "rig1": program("sawtooth_twin.node", logs["rig1"], "-r", "__ns:=/rig1", *common,
+        "rig1": program("sawtooth_twin.ros.node", logs["rig1"], "-r", "__ns:=/rig1", *common,
                         "-p", "frame_id:=rig1/channel", "-p", "publish_rate:=30",
                         "-p", f"record:={recordings['rig1']}"),
-        "rig2": program("sawtooth_twin.node", logs["rig2"], "-r", "__ns:=/rig2", *common,
+        "rig2": program("sawtooth_twin.ros.node", logs["rig2"], "-r", "__ns:=/rig2", *common,
                         "-p", "frame_id:=rig2/channel", "-p", "publish_rate:=20",
                         "-p", "drift_window:=2", "-p", f"record:={recordings['rig2']}",
                         background=True),
-        "commander": program("sawtooth_twin.commander", logs["commander"], "-r",
+        "commander": program("sawtooth_twin.ros.commander", logs["commander"], "-r",
                              "__ns:=/rig1", "-r", "/clock:=clock", "-p", f"profile:={profile}",
                              "-p", "use_sim_time:=true"),
     }

@@ -7,7 +7,7 @@ import pytest
 
 from sawtooth_twin import Scene, SimulationUnstable
 from sawtooth_twin.resources import find_scene
-from sawtooth_twin.twin import CommandRejected, Twin, with_drive
+from sawtooth_twin.ros.twin import CommandRejected, Twin, with_drive
 
 
 @pytest.fixture(scope="module")

@@ -15,10 +15,11 @@ from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import Float64
 
-from . import qos, ros_main
-from .errors import SceneError
+from . import interface
+from .main import run
+from ..errors import SceneError
 from .profiles import load_profile
-from .resources import find_profile
+from ..resources import find_profile
 
 CHECK_PERIOD = 0.005  # [s on the node's clock] between looks at the schedule
 
@@ -39,7 +40,7 @@ class ShakerCommander(Node):
         self.exit_when_done = self.get_parameter("exit_when_done").value
         self.sent = 0
         self.finished = Future()
-        self.pubs = {name: self.create_publisher(Float64, f"shaker/{name}", qos.COMMAND)
+        self.pubs = {name: self.create_publisher(Float64, f"shaker/{name}", interface.COMMAND)
                      for name in ("amplitude", "frequency")}
         self._timer = self.create_timer(CHECK_PERIOD, self._tick)
         self.get_logger().info(f"profile {path}: {len(self.commands)} commands up to "
@@ -60,7 +61,7 @@ class ShakerCommander(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Console script ``shaker_commander``."""
-    return ros_main.run("shaker_commander", ShakerCommander,
+    return run("shaker_commander", ShakerCommander,
                         until_finished=lambda node: node.exit_when_done, args=args,
                         refused=(SceneError,))
 

@@ -1,4 +1,4 @@
-"""The twin node: an rclpy Node around :class:`~sawtooth_twin.twin.Twin`; no physics here.
+"""The twin node: an rclpy Node around :class:`~sawtooth_twin.ros.twin.Twin`; no physics here.
 
 Subscribes ``shaker/amplitude`` [m] and ``shaker/frequency`` [Hz] (std_msgs/Float64, reliable);
 publishes ``particles`` (PoseArray) and ``particles/cloud`` (PointCloud2) with sensor-data QoS,
@@ -43,11 +43,13 @@ from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
 
-from . import __version__, qos, ros_main
-from .errors import SceneError, SimulationUnstable
-from .recording import McapRecorder
-from .resources import find_scene
-from .engine.scene import Scene
+from .. import __version__
+from . import interface
+from .main import run
+from ..errors import SceneError, SimulationUnstable
+from .recorder import McapRecorder
+from ..resources import find_scene
+from ..engine.scene import Scene
 from .twin import (COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, Frame, Twin,
                    checked_value, with_drive)
 
@@ -147,18 +149,18 @@ class TwinNode(Node):
         self._ids = list(range(n))
         self._tracers = self.twin.sim.tracers.copy()
 
-        self.pub_poses = self.create_publisher(PoseArray, "particles", qos.STREAM)
+        self.pub_poses = self.create_publisher(PoseArray, "particles", interface.STREAM)
         self.pub_cloud = self.create_publisher(PointCloud2, "particles/cloud",
-                                               qos.STREAM)
-        self.pub_drift = self.create_publisher(Float64, "drift_speed", qos.STATUS)
-        self.pub_markers = self.create_publisher(MarkerArray, "channel/markers", qos.LATCHED)
+                                               interface.STREAM)
+        self.pub_drift = self.create_publisher(Float64, "drift_speed", interface.STATUS)
+        self.pub_markers = self.create_publisher(MarkerArray, "channel/markers", interface.LATCHED)
         # Absolute, as sim-time nodes expect; several rigs remap it (-r /clock:=clock).
-        self.pub_clock = self.create_publisher(ClockMsg, "/clock", qos.CLOCK)
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", qos.STATUS)
+        self.pub_clock = self.create_publisher(ClockMsg, "/clock", interface.CLOCK)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", interface.STATUS)
         self.sub_amplitude = self.create_subscription(
-            Float64, "shaker/amplitude", lambda m: self._on_command("amplitude", m), qos.COMMAND)
+            Float64, "shaker/amplitude", lambda m: self._on_command("amplitude", m), interface.COMMAND)
         self.sub_frequency = self.create_subscription(
-            Float64, "shaker/frequency", lambda m: self._on_command("frequency", m), qos.COMMAND)
+            Float64, "shaker/frequency", lambda m: self._on_command("frequency", m), interface.COMMAND)
         self.srv_reset = self.create_service(Trigger, "~/reset", self._on_reset)
         self.srv_pause = self.create_service(SetBool, "~/pause", self._on_pause)
         self.add_pre_set_parameters_callback(self._before_parameters)
@@ -500,7 +502,7 @@ def main(args: list[str] | None = None) -> int:
     """Console script ``twin_node``: exit status 0 when ``duration`` is reached or on SIGINT
     or SIGTERM (recording closed), 2 when a parameter, the scene or the recording cannot
     start (one line on stderr)."""
-    return ros_main.run("twin_node", TwinNode, until_finished=lambda node: True, args=args,
+    return run("twin_node", TwinNode, until_finished=lambda node: True, args=args,
                         refused=(SceneError, SimulationUnstable, FileExistsError,
                                  FileNotFoundError))
 

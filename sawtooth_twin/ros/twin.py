@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import SceneError, SimulationUnstable
-from .engine.scene import Drive, Scene
-from .engine.simulator import Simulator
+from ..errors import SceneError, SimulationUnstable
+from ..engine.scene import Drive, Scene
+from ..engine.simulator import Simulator
 
 # Limits of what a command may ask for, as in the node's parameter ranges. Within them the
 # engine's own check (can dt resolve the impacts?) has the last word.

@@ -30,8 +30,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import SceneError
-from .engine.scene import load_yaml
+from ..errors import SceneError
+from ..engine.scene import load_yaml
 from .twin import COMMAND_RANGES, CommandRejected, checked_value
 
 
