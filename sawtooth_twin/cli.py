@@ -68,7 +68,7 @@ def _add_replay(sub) -> None:
     """The ``replay`` subcommand: a recorded MCAP -> rerun (imports rerun only when run)."""
 
     def run(args: argparse.Namespace) -> int:
-        from .replay import ReplayError, replay
+        from .viz.replay import ReplayError, replay
 
         try:
             s = replay(args.mcap, rrd=args.rrd, spawn=args.spawn, velocities=args.velocities,
@@ -226,8 +226,8 @@ def _add_node(sub) -> None:
         return commander_main([sys.argv[0], *args.ros_args])
 
     def verify(args: argparse.Namespace) -> int:
-        from .reader import RecordingError
-        from .reproduce import reproduce
+        from .recording.reader import RecordingError
+        from .recording.verify import reproduce
         try:
             c = reproduce(args.mcap)
         except RecordingError as exc:
@@ -239,8 +239,8 @@ def _add_node(sub) -> None:
         return 0 if c.frames and c.max_difference == 0.0 else 1
 
     def recover(args: argparse.Namespace) -> int:
-        from .reader import RecordingError
-        from .recover import recover as run_recover
+        from .recording.reader import RecordingError
+        from .recording.recover import recover as run_recover
         try:
             r = run_recover(args.mcap, out=args.out, overwrite=args.overwrite)
         except RecordingError as exc:

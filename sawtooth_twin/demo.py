@@ -34,7 +34,7 @@ def _ros_env() -> dict[str, str]:
 def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, str, float]]]:
     """From a recording: drift_speed times [s] and values [m/s], and the commands received
     (time [s], name, value)."""
-    from .reader import Recording
+    from .recording.reader import Recording
     times, values, commands = [], [], []
     with Recording(mcap) as rec:
         wanted = [t for t in rec.index.topics()
@@ -83,7 +83,7 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
         print(f"sawtooth-twin demo: the twin exited with status {status}", file=sys.stderr)
         return status
 
-    from .replay import replay
+    from .viz.replay import replay
     rrd = mcap.with_suffix(".rrd")
     replay(mcap, rrd=rrd, progress=False)
     times, drift, commands = drift_series(mcap)

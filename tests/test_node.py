@@ -29,7 +29,7 @@ from visualization_msgs.msg import MarkerArray
 import msg_adapters as ma
 from sawtooth_twin.ros import interface as qos
 from sawtooth_twin.ros.node import TwinNode
-from sawtooth_twin.reproduce import reproduce
+from sawtooth_twin.recording.verify import reproduce
 
 from conftest import ROOT
 

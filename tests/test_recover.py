@@ -17,8 +17,8 @@ from mcap.records import Channel, Message
 from mcap_ros2.decoder import DecoderFactory
 
 from sawtooth_twin.cli import main
-from sawtooth_twin.reader import CompleteRecords
-from sawtooth_twin.reproduce import reproduce
+from sawtooth_twin.recording.reader import CompleteRecords
+from sawtooth_twin.recording.verify import reproduce
 
 from conftest import ROOT
 

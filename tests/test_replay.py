@@ -18,9 +18,9 @@ import pytest
 from mcap.reader import make_reader
 from mcap_ros2.writer import Writer
 
-import sawtooth_twin.replay as replay_module
+import sawtooth_twin.viz.replay as replay_module
 from sawtooth_twin.cli import main
-from sawtooth_twin.replay import ARROW_SECONDS, ReplayError, decode_cloud, replay
+from sawtooth_twin.viz.replay import ARROW_SECONDS, ReplayError, decode_cloud, replay
 
 from conftest import ROOT
 

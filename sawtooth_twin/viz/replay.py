@@ -46,7 +46,7 @@ import rerun as rr  # noqa: E402
 import rerun.blueprint as rrb  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from .reader import (METADATA_NAME, Index, Recording, RecordingError,  # noqa: E402
+from ..recording.reader import (METADATA_NAME, Index, Recording, RecordingError,  # noqa: E402
                      mcap_file)
 
 APP_ID = "sawtooth_twin"

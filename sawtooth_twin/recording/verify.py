@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from .reader import Recording, RecordingError
-from .engine.scene import Scene
-from .ros.twin import CommandRejected, Twin, with_drive
+from ..engine.scene import Scene
+from ..ros.twin import CommandRejected, Twin, with_drive
 
 DRIVE_TOPICS = ("/shaker/amplitude", "/shaker/frequency")
 

@@ -1,7 +1,7 @@
 """``sawtooth-twin recover``: a recording cut short (e.g. the node was killed with SIGKILL)
 rewritten as a complete, indexed MCAP -- the role of ``mcap recover`` or ``ros2 bag reindex``.
 
-Every complete record of the input (read by :mod:`sawtooth_twin.reader`: the complete chunks of
+Every complete record of the input (read by :mod:`sawtooth_twin.recording.reader`: the complete chunks of
 a file cut short) is copied in file order: the header's profile and library, every schema and
 channel (with its metadata: QoS, type hash), every message (log and publish time, sequence,
 bytes unchanged), every metadata record and attachment; the mcap writer then adds chunk and

@@ -1,0 +1,2 @@
+"""Rerun: ``sink`` logs decoded frames (spheres, walls, series, diagnostics) to a rerun
+recording, ``replay`` feeds it from an MCAP recording."""
