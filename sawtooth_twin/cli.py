@@ -104,7 +104,7 @@ def _add_sweep(sub) -> None:
     only when run)."""
 
     def run(args: argparse.Namespace) -> int:
-        from .sweep import command
+        from .studies.sweep import command
 
         if args.fast and (args.method is not None or args.dt is not None):
             swp.error("--fast sets both the integrator and dt; give either --fast or "
@@ -134,7 +134,7 @@ def _add_figures(sub) -> None:
     """The ``figures`` subcommand: the paper's figures from the sweep CSVs (runs nothing)."""
 
     def run(args: argparse.Namespace) -> int:
-        from .reports.paper import command
+        from .studies.paper import command
 
         return command(args)
 
@@ -143,7 +143,7 @@ def _add_figures(sub) -> None:
     fig.add_argument("--data", default="docs/reproduction",
                      help="folder with <spec>.csv (default: docs/reproduction)")
     fig.add_argument("--out", help="folder for the PNGs and summary.md (default: --data)")
-    from .reports.paper import FIGURES
+    from .studies.paper import FIGURES
 
     fig.add_argument("--only", nargs="+", metavar="FIGURE",
                      help=f"only these: {' '.join(FIGURES)}")
@@ -154,7 +154,7 @@ def _add_contacts(sub) -> None:
     """The ``contacts`` subcommand: e(v) and contact durations of a scene's contact laws."""
 
     def run(args: argparse.Namespace) -> int:
-        from .reports.contacts import command
+        from .studies.contacts import command
 
         return command(args)
 
@@ -169,7 +169,7 @@ def _add_stability(sub) -> None:
     """The ``stability`` subcommand: the table of hard cases, each in a guarded process."""
 
     def run(args: argparse.Namespace) -> int:
-        from .reports.stability import command
+        from .studies.stability import command
 
         return command(args)
 
@@ -188,7 +188,7 @@ def _add_accuracy(sub) -> None:
     study, Dask and matplotlib only when run)."""
 
     def run(args: argparse.Namespace) -> int:
-        from .reports.accuracy import command
+        from .studies.accuracy import command
 
         return command(args)
 

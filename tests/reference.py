@@ -1,6 +1,6 @@
 """Independent references, written apart from the engine: scipy ODE solutions and closed forms.
 
-The single-collision references live in ``sawtooth_twin/reports/reference.py`` (the accuracy
+The single-collision references live in ``sawtooth_twin/engine/contact_reference.py`` (the accuracy
 study uses them too) and are re-exported here; that module imports nothing of the engine, and
 neither does the rest of this file.
 """
@@ -11,7 +11,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from sawtooth_twin.reports.reference import (ATOL, RTOL, hertz_collision,  # noqa: F401
+from sawtooth_twin.engine.contact_reference import (ATOL, RTOL, hertz_collision,  # noqa: F401
                                              undamped_hertz_duration)
 
 

@@ -14,8 +14,8 @@ import pytest
 
 from sawtooth_twin import Scene, Simulator, SimulationUnstable
 from sawtooth_twin.cli import main
-from sawtooth_twin.reports import accuracy as acc
-from sawtooth_twin.sweep import apply_changes
+from sawtooth_twin.studies import accuracy as acc
+from sawtooth_twin.studies.sweep import apply_changes
 
 from conftest import MASS, R, TABLE_I
 from reference import undamped_hertz_duration

@@ -1,4 +1,4 @@
-"""The paper's figures (sawtooth_twin/reports/paper.py): the pooling and fitting arithmetic
+"""The paper's figures (sawtooth_twin/studies/paper.py): the pooling and fitting arithmetic
 against hand computations, the join of CSV rows with their scenes, and every committed figure
 spec builds scenes the engine accepts."""
 import csv
@@ -11,8 +11,8 @@ import yaml
 
 from sawtooth_twin import Scene
 from sawtooth_twin.engine import limits as stability
-from sawtooth_twin.reports import paper
-from sawtooth_twin.sweep import csv_cell, load_spec, run_one
+from sawtooth_twin.studies import paper
+from sawtooth_twin.studies.sweep import csv_cell, load_spec, run_one
 
 from conftest import ROOT, scene_dict
 

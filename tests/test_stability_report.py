@@ -11,9 +11,9 @@ import pytest
 
 from sawtooth_twin import Scene
 from sawtooth_twin.engine.geometry import channel_geometry
-from sawtooth_twin.reports.stability import (CASES, OUTCOMES, Result, _max_overlaps, run_case,
+from sawtooth_twin.studies.stability import (CASES, OUTCOMES, Result, _max_overlaps, run_case,
                                              run_guarded, standard_scene, write_report)
-from sawtooth_twin.sweep import apply_changes
+from sawtooth_twin.studies.sweep import apply_changes
 from sawtooth_twin.engine.limits import max_stable_dt
 
 from conftest import ROOT, scene_dict

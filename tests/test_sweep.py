@@ -13,7 +13,7 @@ import pytest
 from sawtooth_twin import Scene, Simulator, SceneError, SimulationUnstable
 from sawtooth_twin.cli import main
 from sawtooth_twin.engine.geometry import FACES
-from sawtooth_twin.sweep import (FACE_COLUMNS, OBSERVABLE_COLUMNS, RunLength, SpecError, advance,
+from sawtooth_twin.studies.sweep import (FACE_COLUMNS, OBSERVABLE_COLUMNS, RunLength, SpecError, advance,
                                  apply_changes, csv_cell, laps_done, load_spec, parse_spec,
                                  run_one, run_sweep)
 

@@ -156,7 +156,7 @@ def build_scene(case: Case, base: Mapping[str, Any]):
     """The case's Scene (raises SceneError like any scene)."""
     from ..engine.scene import Scene
     from ..engine.limits import max_stable_dt
-    from ..sweep import apply_changes
+    from .sweep import apply_changes
 
     data = apply_changes(base, case.changes)
     if case.dt_factor is not None:

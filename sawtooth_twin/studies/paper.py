@@ -25,7 +25,7 @@ import numpy as np
 from ..errors import SceneError
 from ..engine.geometry import FACES, channel_geometry
 from ..engine.scene import Scene
-from ..sweep import GAMMA_BINS, find_spec, load_spec, read_rows
+from .sweep import GAMMA_BINS, find_spec, load_spec, read_rows
 
 DILUTE_END = 0.08  # the paper's regime borders in phi/phi_c
 JAMMING_START = 0.6

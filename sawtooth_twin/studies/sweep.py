@@ -85,12 +85,12 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 import yaml
 
-from .errors import SceneError, SimulationUnstable
-from .engine.geometry import FACES
-from .resources import config_dirs, find_scene
-from .engine.scene import Scene
-from .engine.scene import YamlLoader as SceneLoader  # YAML 1.2 floats (1.0e4) exactly as scene files
-from .engine.simulator import Simulator
+from ..errors import SceneError, SimulationUnstable
+from ..engine.geometry import FACES
+from ..resources import config_dirs, find_scene
+from ..engine.scene import Scene
+from ..engine.scene import YamlLoader as SceneLoader  # YAML 1.2 floats (1.0e4) exactly as scene files
+from ..engine.simulator import Simulator
 
 # per face of the side walls: collisions that ended on it, and the fraction above 90 deg
 FACE_COLUMNS = tuple(f"{c}_{f}" for f in FACES for c in ("wall_collisions", "gamma_over_90"))
@@ -717,7 +717,7 @@ def command(args: Any) -> int:
     out = Path(args.out or f"{spec.name}.csv")
     integrator = {"method": args.method, "dt": args.dt}
     if getattr(args, "fast", False):  # the accuracy study's cheapest setting within 2 %
-        from .reports.accuracy import FAST_INTEGRATOR
+        from .accuracy import FAST_INTEGRATOR
 
         integrator = dict(FAST_INTEGRATOR)
     try:

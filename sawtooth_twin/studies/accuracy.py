@@ -141,7 +141,7 @@ def standard_scene() -> dict:
 
 
 def _with_integrator(scene: Mapping[str, Any], method: str, dt: float) -> dict:
-    from ..sweep import apply_changes
+    from .sweep import apply_changes
 
     return apply_changes(scene, {"integrator.method": method, "integrator.dt": float(dt)})
 
@@ -194,7 +194,7 @@ class CollisionCase:
 
     def reference(self) -> tuple[float, float]:
         """(restitution, contact duration [s]) from the scipy reference."""
-        from .reference import hertz_collision
+        from ..engine.contact_reference import hertz_collision
 
         return hertz_collision(self.speed, k_n=self.k_n, gamma_n=self.gamma_n,
                                m_eff=self.m_eff, d=self.d)
@@ -206,7 +206,7 @@ def collision_cases(base: Mapping[str, Any] | None = None, *,
     """The single collisions of study a, with the particles and contact laws of ``base``
     (default: the standard scene). speeds [m/s]: approach speeds."""
     from ..engine.scene import Scene
-    from .reference import undamped_hertz_duration
+    from ..engine.contact_reference import undamped_hertz_duration
 
     base = standard_scene() if base is None else base
     laws = Scene.from_dict(base)  # gamma_n as the engine gets it (also when given by e)
@@ -346,7 +346,7 @@ def trajectory_scene(setup: TrajectorySetup = TRAJECTORY,
     from ..engine.geometry import channel_geometry
     from ..engine.scene import Scene
     from ..engine.simulator import initial_positions
-    from ..sweep import apply_changes
+    from .sweep import apply_changes
 
     base = standard_scene() if base is None else base
     data = apply_changes(base, {"channel.cells": setup.cells, "particles.fill": None,
@@ -496,7 +496,7 @@ class DriftTask:
         return self.spheres * self.duration / self.dt
 
     def run(self) -> dict:
-        from ..sweep import RunLength, RunTask, run_id, run_one
+        from .sweep import RunLength, RunTask, run_id, run_one
 
         scene = {**_with_integrator(self.scene, self.method, self.dt), "seed": self.seed}
         length = RunLength(duration=self.duration, warmup=self.warmup)
@@ -727,7 +727,7 @@ def run_studies(studies: Sequence[Study], *, workers: int | None = None,
 def _run_on_dask(studies, tasks, results, index, workers, bar) -> None:
     from dask.distributed import Client, LocalCluster, as_completed
 
-    from ..sweep import default_workers
+    from .sweep import default_workers
 
     if workers is not None and workers < 0:
         raise ValueError(f"workers = {workers}; allowed: 0 (this process) or more")
@@ -838,7 +838,7 @@ def linear_trend(drift: Sequence[Row], method: str, at: float) -> tuple[float, f
 
 def write_csv(rows: Sequence[Row], path: str | Path) -> Path:
     """Every row, every field (floats as repr, booleans lower case, None empty)."""
-    from ..sweep import csv_cell
+    from .sweep import csv_cell
 
     path = Path(path)
     names = [f.name for f in fields(Row)]
