@@ -8,16 +8,13 @@ compares with its own rig's measured e(v).
 """
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from ..engine.contact_reference import hertz_collision, undamped_hertz_duration
-from ..errors import SceneError
-from ..resources import find_scene
 from ..engine.scene import ContactLaw, Scene
 
 SPEEDS = (0.02, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0)  # [m/s] the table's approach speeds
@@ -111,21 +108,3 @@ def plot(kinds: Sequence[ContactKind], path: Path, *, title: str,
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
-
-
-def command(args: Any) -> int:
-    """``sawtooth-twin contacts``: 0, or 2 for a scene without contact blocks."""
-    path = find_scene(args.scene)
-    scene = Scene.from_yaml(path)
-    kinds = contact_kinds(scene)
-    if not kinds:
-        raise SceneError(f"{path} has no contacts block (contacts.particle, contacts.wall): "
-                         "nothing to tabulate")
-    print(f"scene {path}: head-on collisions of the clamped contact law (scipy reference)")
-    print()
-    print("\n".join(table_lines(kinds)))
-    if args.png:
-        png = plot(kinds, Path(args.png), title=f"contacts of {Path(path).name}")
-        print(f"written {png}")
-    sys.stdout.flush()
-    return 0

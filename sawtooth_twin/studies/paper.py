@@ -15,14 +15,12 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from ..errors import SceneError
 from ..engine.geometry import FACES, channel_geometry
 from ..engine.scene import Scene
 from .sweep import GAMMA_BINS, find_spec, load_spec, read_rows
@@ -694,21 +692,3 @@ def _cached(cache: dict, stem: str, data: Path) -> tuple[list[Run], int]:
     if stem not in cache:
         cache[stem] = load_runs(stem, data / f"{stem}.csv")
     return cache[stem]
-
-
-def command(args: Any) -> int:
-    """``sawtooth-twin figures``: 0, or 2 for an unknown figure name or a foreign CSV."""
-    unknown = sorted(set(args.only or ()) - set(FIGURES))
-    if unknown:
-        print(f"sawtooth-twin figures: unknown figure {', '.join(unknown)}; allowed: "
-              f"{', '.join(FIGURES)}", file=sys.stderr)
-        return 2
-    try:
-        pngs, _ = make_figures(args.data, args.out, only=args.only)
-    except (ValueError, SceneError) as exc:
-        print(f"sawtooth-twin figures: {exc}", file=sys.stderr)
-        return 2
-    for p in pngs:
-        print(f"written {p}")
-    print(f"written {Path(args.out or args.data) / 'summary.md'}")
-    return 0

@@ -354,32 +354,3 @@ def write_report(results: Sequence[Result], folder: str | Path, *, command: str,
             _fmt(r.dt), _fmt(r.sim_time), f"{r.wall_time:.1f}")) + " |")
     md_path.write_text("\n".join(lines) + "\n")
     return csv_path, md_path
-
-
-def command(args: Any) -> int:
-    """``sawtooth-twin stability``: 0 unless a case hung or failed (a bug)."""
-    cases = CASES
-    if args.only:
-        known = {c.name: c for c in CASES}
-        bad = [n for n in args.only if n not in known]
-        if bad:
-            from ..errors import SceneError
-
-            raise SceneError(f"--only: no case {bad[0]!r}; allowed: {', '.join(known)}")
-        cases = tuple(known[n] for n in args.only)
-    if args.timeout <= 0:
-        from ..errors import SceneError
-
-        raise SceneError(f"--timeout = {args.timeout}; allowed: > 0 seconds")
-    t0 = time.perf_counter()
-    results = run_report(cases, timeout=args.timeout, progress=not args.quiet)
-    wall = time.perf_counter() - t0
-    argv = "sawtooth-twin stability" + (f" --only {' '.join(args.only)}" if args.only else "") \
-        + (f" --timeout {args.timeout:g}" if args.timeout != 300 else "")
-    csv_path, md_path = write_report(results, args.out, command=argv, wall_time=wall)
-    width = max(len(r.case) for r in results)
-    for r in results:
-        flag = "" if r.outcome == r.expected else f"  (expected {r.expected})"
-        print(f"{r.case:<{width}}  {r.outcome:<8} {r.wall_time:6.1f} s  {r.message[:100]}{flag}")
-    print(f"wrote {md_path} and {csv_path} ({wall:.0f} s)")
-    return 1 if any(r.outcome in ("hang", "failed") for r in results) else 0

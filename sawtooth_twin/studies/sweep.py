@@ -708,28 +708,3 @@ def find_spec(name_or_path: str | Path) -> Path:
     known = sorted({p.stem for d in config_dirs() for p in (d / "sweeps").glob("*.yaml")})
     raise SpecError(f"no sweep spec {str(name_or_path)!r}: not a file, and not one of the named "
                     f"specs {', '.join(known) or '(none installed)'}")
-
-
-def command(args: Any) -> int:
-    """``sawtooth-twin sweep``: 0 when every run has its row, 1 when tasks were lost, 130 when
-    interrupted (rerun the same command to resume)."""
-    spec = load_spec(find_spec(args.spec))
-    out = Path(args.out or f"{spec.name}.csv")
-    integrator = {"method": args.method, "dt": args.dt}
-    if getattr(args, "fast", False):  # the accuracy study's cheapest setting within 2 %
-        from .accuracy import FAST_INTEGRATOR
-
-        integrator = dict(FAST_INTEGRATOR)
-    try:
-        summary = run_sweep(spec, out, scheduler=args.scheduler, workers=args.workers,
-                            integrator=integrator, progress=not args.quiet)
-    except KeyboardInterrupt:
-        print(f"sweep {spec.name}: interrupted; finished runs are in {out}, rerun the same "
-              "command to resume")
-        return 130
-    counts = ", ".join(f"{n} {s}" for s, n in sorted(summary.statuses.items())) or "nothing new"
-    print(f"sweep {spec.name}: {summary.total} runs, {summary.skipped} already in {out}, "
-          f"{summary.executed} run now ({counts}) in {summary.wall_time:.3g} s")
-    for message in summary.lost:
-        print(f"lost (rerun to redo): {message}")
-    return 1 if summary.lost else 0

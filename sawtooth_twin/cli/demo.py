@@ -19,8 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .ros.profiles import load_profile
-from .resources import find_profile
+from ..resources import find_profile
 
 
 def _ros_env() -> dict[str, str]:
@@ -34,7 +33,7 @@ def _ros_env() -> dict[str, str]:
 def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, str, float]]]:
     """From a recording: drift_speed times [s] and values [m/s], and the commands received
     (time [s], name, value)."""
-    from .recording.reader import Recording
+    from ..recording.reader import Recording  # mcap loads only for the demo
     times, values, commands = [], [], []
     with Recording(mcap) as rec:
         wanted = [t for t in rec.index.topics()
@@ -61,6 +60,8 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
     mcap = out / f"twin-{stamp}.mcap"
     env = _ros_env()
     py = sys.executable
+    from ..ros.profiles import load_profile  # the demo's own dependencies, when it runs
+
     load_profile(find_profile(profile))  # a bad profile fails here, before anything starts
     twin = subprocess.Popen(
         [py, "-m", "sawtooth_twin.ros.node", "--ros-args", *rig_arguments(namespace),
@@ -83,7 +84,7 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
         print(f"sawtooth-twin demo: the twin exited with status {status}", file=sys.stderr)
         return status
 
-    from .viz.replay import replay
+    from ..viz.replay import replay  # rerun loads only for the demo
     rrd = mcap.with_suffix(".rrd")
     replay(mcap, rrd=rrd, progress=False)
     times, drift, commands = drift_series(mcap)
