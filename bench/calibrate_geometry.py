@@ -35,9 +35,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
-from sawtooth_twin.engine import packing  # noqa: E402
-from sawtooth_twin.engine.geometry import _build_walls, wall_clearance  # noqa: E402
-from sawtooth_twin.engine.scene import Channel  # noqa: E402
+from sawtooth_twin.engine.channels import SawtoothChannel, packing  # noqa: E402
+from sawtooth_twin.engine.geometry import build_walls, wall_clearance  # noqa: E402
 
 R = 6e-3  # [m]
 BETA = math.radians(72.0)
@@ -49,15 +48,14 @@ MARGIN_RESTARTS = 16  # restarts for the max-radius diagnostics
 OUT = ROOT / "docs" / "geometry"
 
 
-def channel(w: float, h: float) -> Channel:
+def channel(w: float, h: float) -> SawtoothChannel:
     """The standard corridor (10 cells) with passage width w [m] and depth h [m]."""
-    return Channel(shape="sawtooth", cells=10, passage_width=w, depth=h, alpha=0.0, beta=BETA,
-                   shift=0.0)
+    return SawtoothChannel(cells=10, passage_width=w, depth=h, alpha=0.0, beta=BETA, shift=0.0)
 
 
-def pack(ch: Channel) -> tuple[np.ndarray, float]:
+def pack(ch: SawtoothChannel) -> tuple[np.ndarray, float]:
     """(sites [m], seconds) of the packer for one cell of ``ch``."""
-    walls = _build_walls(ch, R)
+    walls = build_walls(ch, R)
     t0 = time.perf_counter()
     sites = packing.cell_packing(ch, R, lambda p: wall_clearance(ch, walls, p))
     return sites, time.perf_counter() - t0
@@ -104,7 +102,7 @@ def plot(w: float, h: float, sites: np.ndarray, rows: list[dict]) -> None:
     """Left: the chosen cell to scale with its packing; right: max count vs depth."""
     ch = channel(w, h)
     L = ch.cell_length
-    walls = _build_walls(ch, R)
+    walls = build_walls(ch, R)
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 6.5), gridspec_kw={"width_ratios": [1, 1.3]})
     a, e, ln = walls.seg_a, walls.seg_e, walls.seg_len
     b = a + ln[:, None] * e

@@ -1,12 +1,41 @@
-"""Where the installed package finds its data (scenes, parameters)."""
+"""Config files: where the installed package finds them (``config/``: scenes, drive profiles,
+sweeps, node parameters), and how their YAML is read (YAML 1.2 numbers)."""
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
+from typing import Any
+
+import yaml
 
 from .errors import SceneError
 
 PACKAGE = "sawtooth_twin"
+
+
+class YamlLoader(yaml.SafeLoader):
+    """PyYAML follows YAML 1.1, where ``1.0e4`` and ``1e+4`` are strings; accept YAML 1.2 floats."""
+
+
+YamlLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)?
+                   |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                   |[-+]?\.(?:inf|Inf|INF)
+                   |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."),
+)
+
+
+def load_yaml(text: str, *, source: str) -> Any:
+    """Parse YAML text with :class:`YamlLoader`; SceneError naming ``source`` if invalid. An
+    empty document gives {}."""
+    try:
+        data = yaml.load(text, Loader=YamlLoader)
+    except yaml.YAMLError as exc:
+        raise SceneError(f"{source}: not valid YAML: {exc}") from exc
+    return data if data is not None else {}
 
 
 def config_dirs() -> list[Path]:
@@ -14,7 +43,7 @@ def config_dirs() -> list[Path]:
     (``<prefix>/share/sawtooth_twin/config``, as ``setup.py`` installs it for ament)."""
     dirs = [Path(__file__).resolve().parent.parent / "config",
             Path(sys.prefix) / "share" / PACKAGE / "config"]
-    try:
+    try:  # optional: only an ament install has the index (a venv install has share/ above)
         from ament_index_python.packages import get_package_share_directory
         dirs.append(Path(get_package_share_directory(PACKAGE)) / "config")
     except Exception:  # not installed through ament: the other folders suffice

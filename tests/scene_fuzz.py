@@ -121,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
     limit = int(args.memory_gb * (1 << 30))
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     sys.path.insert(0, str(ROOT))
-    from sawtooth_twin.engine.scene import load_yaml
+    from sawtooth_twin.resources import load_yaml
 
     base = load_yaml((ROOT / "config" / "scenes" / "standard.yaml").read_text(),
                      source="standard")

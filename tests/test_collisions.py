@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.engine.scene import load_yaml
+from sawtooth_twin.resources import load_yaml
 
 from conftest import MASS, ROOT, R, TABLE_I, scene_dict
 from reference import hertz_collision, ramirez_restitution_first_order, undamped_hertz_duration

@@ -104,9 +104,8 @@ def test_undamped_sawtooth_conserves_energy(rng):
     """Walls with corners and tips: every vertex contact is counted once, and the wall force
     is conservative (energy bound with the independent brute-force energy above)."""
     from sawtooth_twin.engine.geometry import channel_geometry
-    from sawtooth_twin.engine.scene import Channel
-    ch = Channel(shape="sawtooth", cells=3, passage_width=0.016, depth=0.03,
-                 beta=math.radians(72))
+    from sawtooth_twin.engine.channels import SawtoothChannel
+    ch = SawtoothChannel(cells=3, passage_width=0.016, depth=0.03, beta=math.radians(72))
     geom = channel_geometry(ch, R)
     pos = geom.all_sites()[rng.choice(geom.capacity, 30, replace=False)]
     vel = rng.normal(0.0, 0.3, pos.shape)

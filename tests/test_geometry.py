@@ -7,7 +7,7 @@ import pytest
 
 from sawtooth_twin.engine.geometry import channel_geometry, wall_list_reach
 from sawtooth_twin.engine.kernels.walls import build_wall_items, wall_item_forces
-from sawtooth_twin.engine.scene import Channel
+from sawtooth_twin.engine.channels import SawtoothChannel, StraightChannel
 
 from conftest import R
 
@@ -16,10 +16,9 @@ REACH = wall_list_reach(R)
 
 
 def sawtooth(**kw):
-    args = dict(shape="sawtooth", cells=4, passage_width=0.016, depth=0.0254,
-                beta=math.radians(72))
+    args = dict(cells=4, passage_width=0.016, depth=0.0254, beta=math.radians(72))
     args.update(kw)
-    return Channel(**args)
+    return SawtoothChannel(**args)
 
 
 @pytest.mark.parametrize("alpha_deg", [0.0, 30.0, 72.0])
@@ -83,7 +82,7 @@ def _call(pos, vel, force, walls, inv_bin, since, events, n_events):
 
 
 @pytest.mark.parametrize("ch", [sawtooth(), sawtooth(alpha=math.radians(40), shift=0.3),
-                                Channel(shape="straight", width=0.03, length=0.2)])
+                                StraightChannel(width=0.03, length=0.2)])
 def test_listed_wall_forces_equal_brute_force(rng, ch):
     geom = channel_geometry(ch, R)
     y = rng.uniform(0, geom.period, 4000)

@@ -13,9 +13,10 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import SceneError
-from sawtooth_twin.engine import packing
-from sawtooth_twin.engine.geometry import _build_walls, wall_clearance
-from sawtooth_twin.engine.scene import Channel, Scene
+from sawtooth_twin.engine.channels import packing, straight
+from sawtooth_twin.engine.geometry import build_walls, wall_clearance
+from sawtooth_twin.engine.channels import Channel, SawtoothChannel, StraightChannel
+from sawtooth_twin.engine.scene import Scene
 
 from conftest import ROOT
 
@@ -28,7 +29,7 @@ STANDARD = Scene.from_yaml(ROOT / "config" / "scenes" / "standard.yaml").channel
 
 
 def clearance_fn(ch: Channel):
-    walls = _build_walls(ch, R)
+    walls = build_walls(ch, R)
     return lambda p: wall_clearance(ch, walls, p)
 
 
@@ -79,7 +80,7 @@ def test_standard_cell_is_not_borderline():
 
 def test_sawtooth_deterministic(standard_sites):
     # a search from scratch, past both caches (memory and disk)
-    again = np.array(packing._sawtooth_search(replace(STANDARD, cells=1), R))
+    again = np.array(packing._swelling_search(replace(STANDARD, cells=1), R))
     assert again.shape == standard_sites.shape
     assert np.array_equal(again, standard_sites)
     # The caller gets a fresh array each time: modifying it does not touch the cache.
@@ -90,7 +91,7 @@ def test_sawtooth_deterministic(standard_sites):
 
 @pytest.mark.parametrize("alpha_deg, shift, cells", [(20.0, 0.5, 3), (40.0, 0.97, 1)])
 def test_other_sawtooth_cells_are_valid(alpha_deg, shift, cells):
-    ch = Channel(shape="sawtooth", cells=cells, passage_width=14e-3, depth=14e-3,
+    ch = SawtoothChannel(cells=cells, passage_width=14e-3, depth=14e-3,
                  alpha=math.radians(alpha_deg), beta=math.radians(72.0), shift=shift)
     sites = packing.cell_packing(ch, R, clearance_fn(ch))
     assert len(sites) >= 3
@@ -100,7 +101,7 @@ def test_other_sawtooth_cells_are_valid(alpha_deg, shift, cells):
 def test_straight_one_row_hand_count():
     # Width just above a diameter: one file of spheres, floor(L / 2R) of them.
     L = 100e-3
-    ch = Channel(shape="straight", cells=1, width=2 * R * 1.01, length=L)
+    ch = StraightChannel(cells=1, width=2 * R * 1.01, length=L)
     sites = packing.cell_packing(ch, R, clearance_fn(ch))
     assert len(sites) == math.floor(L / (2 * R)) == 8
     assert np.allclose(sites[:, 0], 0.0)
@@ -110,7 +111,7 @@ def test_straight_one_row_hand_count():
 def test_straight_two_staggered_rows_hand_count():
     # Width 2R + sqrt(3) R: two staggered rows of a hexagonal lattice, L / 2R = 8 per row.
     L = 16 * R
-    ch = Channel(shape="straight", cells=1, width=2 * R + math.sqrt(3) * R + 1e-9, length=L)
+    ch = StraightChannel(cells=1, width=2 * R + math.sqrt(3) * R + 1e-9, length=L)
     sites = packing.cell_packing(ch, R, clearance_fn(ch))
     assert len(sites) == 16
     brute_force_check(ch, sites)
@@ -119,7 +120,7 @@ def test_straight_two_staggered_rows_hand_count():
 @pytest.mark.parametrize("width, length", [(40e-3, 96e-3), (30e-3, 100e-3), (60e-3, 35e-3),
                                            (25e-3, 12e-3)])
 def test_straight_wide_channels_are_valid(width, length):
-    ch = Channel(shape="straight", cells=2, width=width, length=length)
+    ch = StraightChannel(cells=2, width=width, length=length)
     sites = packing.cell_packing(ch, R, clearance_fn(ch))
     brute_force_check(ch, sites)
     # Never worse than the plain square arrangement of the hand count.
@@ -128,21 +129,21 @@ def test_straight_wide_channels_are_valid(width, length):
 
 
 def test_straight_deterministic():
-    ch = Channel(shape="straight", cells=1, width=30e-3, length=100e-3)
+    ch = StraightChannel(cells=1, width=30e-3, length=100e-3)
     a = packing.cell_packing(ch, R, clearance_fn(ch))
-    packing._straight_packing.cache_clear()
+    straight._rows.cache_clear()
     b = packing.cell_packing(ch, R, clearance_fn(ch))
     assert np.array_equal(a, b)
 
 
 def test_wrong_clearance_is_refused():
     """The packing is checked against the clearance the caller passes."""
-    ch = Channel(shape="straight", cells=1, width=2 * R * 1.01, length=96e-3)
+    ch = StraightChannel(cells=1, width=2 * R * 1.01, length=96e-3)
     with pytest.raises(ValueError, match="not valid"):
         packing.cell_packing(ch, R, lambda p: clearance_fn(ch)(p) - 1e-4)
 
 
-SMALL_CELL = Channel(shape="sawtooth", cells=2, passage_width=14e-3, depth=14e-3,
+SMALL_CELL = SawtoothChannel(cells=2, passage_width=14e-3, depth=14e-3,
                      alpha=math.radians(20.0), beta=math.radians(72.0), shift=0.5)
 
 
@@ -151,27 +152,27 @@ def own_cache(tmp_path, monkeypatch):
     """A packing cache of this test's own (the machine's stays untouched), empty memory caches
     before and after."""
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
-    packing._sawtooth_packing.cache_clear()
+    packing._swelling_packing.cache_clear()
     yield tmp_path
-    packing._sawtooth_packing.cache_clear()
+    packing._swelling_packing.cache_clear()
 
 
 def test_packings_are_kept_on_disk_and_checked_when_read(own_cache, monkeypatch):
     first = packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL))
     files = list(packing.cache_dir().glob("*.npy"))
     assert len(files) == 1 and packing.cache_dir().is_relative_to(own_cache)
-    real_search = packing._sawtooth_search
+    real_search = packing._swelling_search
 
     def no_search(*args):
         raise AssertionError("searched again")
 
-    monkeypatch.setattr(packing, "_sawtooth_search", no_search)
-    packing._sawtooth_packing.cache_clear()
+    monkeypatch.setattr(packing, "_swelling_search", no_search)
+    packing._swelling_packing.cache_clear()
     other_cells = replace(SMALL_CELL, cells=5)  # the key is the cell's shape, not the count
     assert np.array_equal(packing.cell_packing(other_cells, R, clearance_fn(other_cells)), first)
 
     # A damaged file, or one whose sites are no valid packing, is searched again.
-    monkeypatch.setattr(packing, "_sawtooth_search", real_search)
+    monkeypatch.setattr(packing, "_swelling_search", real_search)
     for damage in (b"not a numpy file", None):
         if damage is None:
             moved = first.copy()
@@ -179,7 +180,7 @@ def test_packings_are_kept_on_disk_and_checked_when_read(own_cache, monkeypatch)
             np.save(files[0], moved)
         else:
             files[0].write_bytes(damage)
-        packing._sawtooth_packing.cache_clear()
+        packing._swelling_packing.cache_clear()
         assert np.array_equal(packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL)),
                               first)
         assert np.array_equal(np.load(files[0]), first)  # and written again
@@ -192,7 +193,7 @@ def test_a_cell_over_the_work_budget_is_refused_and_the_refusal_kept(own_cache, 
     with pytest.raises(SceneError, match=r"beta_deg 72.*work budget of 1e\+05 terms"):
         packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL))
     assert len(list(packing.cache_dir().glob("*.txt"))) == 1
-    packing._sawtooth_packing.cache_clear()
-    monkeypatch.setattr(packing, "_sawtooth_search", None)  # not called: the refusal is read
+    packing._swelling_packing.cache_clear()
+    monkeypatch.setattr(packing, "_swelling_search", None)  # not called: the refusal is read
     with pytest.raises(SceneError, match="work budget"):
         packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL))

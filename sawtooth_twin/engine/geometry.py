@@ -1,27 +1,26 @@
 """Channel geometry: wall polylines, per-bin wall lookup, the inside test, capacity and placement.
 
 One source of truth: the engine's wall arrays, the node's markers, the replay and the reports all
-take the walls from :func:`channel_geometry`.
+take the walls from :func:`channel_geometry`. Everything here works from a shape's right-wall
+polyline and profile (``channels/``), whatever the shape: the left wall is the right one
+mirrored (x -> -x) and moved along y by the shape's ``left_shift``.
 
-Frame: the channel axis is y (periodic over ``period``), the shaking direction is x. Walking along
-+y, the right wall (x > 0) goes from a tooth tip at (w/2, kL) out to the depth h along the short
-face (angle alpha with the x axis; alpha = 0: perpendicular to the axis), then back to the next
-tip at (w/2, (k+1)L) along the long face (angle beta with the x axis). The left wall is its mirror
-image x -> -x, moved along y by shift * L. The cells thus narrow towards +y, and the spheres
-drift towards -y, as in the paper's Fig. 1(b).
+Frame: the channel axis is y (periodic over ``period``), the shaking direction is x.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import SceneError
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION
-from .scene import Channel
+
+if TYPE_CHECKING:  # a type only: the shapes import this module to build their walls
+    from .channels import Channel
 
 _EPS = 1e-12
 # The face a side-wall contact ends on (ChannelGeometry.contact_faces): a sawtooth wall's long
@@ -29,15 +28,6 @@ _EPS = 1e-12
 # vertex at the depth), or the wall of a straight channel.
 FACES = ("long", "short", "tip", "corner", "flat")
 LONG, SHORT, TIP, CORNER, FLAT = range(len(FACES))
-# What one cell may hold, in sphere areas pi R^2 (cell area / pi R^2), so that packing it stays
-# bounded: the sawtooth packer relaxes every candidate count from seeded restarts, at a cost
-# that grows steeply with the count (the standard cell, 28 sphere areas: 2 s; fig4's alpha =
-# 72 deg cell, 56: 9 s; 80: over a minute). Its work budget (packing.PACKING_BUDGET) refuses
-# the odd shape within this bound that would take longer still. The straight packer is
-# analytic but tries every row count: its cost grows with (length / R)^2.
-MAX_SAWTOOTH_CELL_AREAS = 60.0
-MAX_STRAIGHT_CELL_AREAS = 2000.0
-MAX_STRAIGHT_CELL_RADII = 1000.0  # straight channel.length / R
 # The wall lookup keeps one bin per radius along the corridor on each side.
 MAX_CORRIDOR_RADII = 200_000.0
 
@@ -104,8 +94,8 @@ class ChannelGeometry:
         return sites.reshape(-1, 2)
 
     def right_profile(self, y: np.ndarray) -> np.ndarray:
-        """x of the right wall at height y [m] (the wall is a function of y for alpha > 0)."""
-        return _right_profile(self.channel, np.asarray(y))
+        """x of the right wall at height y [m] (the wall is a function of y)."""
+        return self.channel.right_profile(np.asarray(y))
 
     def clearance(self, points: np.ndarray) -> np.ndarray:
         """Signed distance [m] of each point to the nearest wall: negative outside the channel."""
@@ -142,36 +132,12 @@ class ChannelGeometry:
                              f"{self.radius:g} m from every wall")
 
 
-def _right_profile(ch: Channel, y: np.ndarray) -> np.ndarray:
-    if ch.shape == "straight":
-        return np.full_like(y, ch.width / 2, dtype=np.float64)
-    w, h, L = ch.passage_width, ch.depth, ch.cell_length
-    y_short = h * math.tan(ch.alpha)
-    u = np.mod(y, L)
-    long_x = w / 2 + h - (u - y_short) / math.tan(ch.beta)
-    short_x = w / 2 + u / math.tan(ch.alpha) if ch.alpha > 0 else long_x
-    return np.where(u < y_short, short_x, long_x)
-
-
-def _right_wall_points(ch: Channel, first: int, last: int) -> np.ndarray:
-    """Polyline of the right wall from cell ``first`` to cell ``last`` (exclusive)."""
-    if ch.shape == "straight":
-        return np.array([[ch.width / 2, first * ch.length], [ch.width / 2, last * ch.length]])
-    w, h, L = ch.passage_width, ch.depth, ch.cell_length
-    pts = []
-    for k in range(first, last):
-        pts.append((w / 2, k * L))
-        pts.append((w / 2 + h, k * L + h * math.tan(ch.alpha)))
-    pts.append((w / 2, last * L))
-    return np.array(pts, dtype=np.float64)
-
-
-def _wall_polylines(ch: Channel, first: int, last: int) -> list[np.ndarray]:
-    right = _right_wall_points(ch, first, last)
+def wall_polylines(ch: Channel, first: int, last: int) -> list[np.ndarray]:
+    """[right, left] (p, 2) [m]: the walls from cell ``first`` to cell ``last`` (exclusive)."""
+    right = ch.right_wall(first, last)
     left = right.copy()
     left[:, 0] *= -1.0
-    if ch.shape == "sawtooth":
-        left[:, 1] += ch.shift * ch.cell_length
+    left[:, 1] += ch.left_shift
     return [right, left]
 
 
@@ -179,12 +145,14 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def _build_walls(ch: Channel, radius: float) -> Walls:
+def build_walls(ch: Channel, radius: float) -> Walls:
+    """The walls of ``ch`` laid out for the kernel, with lookup bins for spheres of ``radius``
+    [m]."""
     period = ch.period
-    # Two extra cells on each side (the shifted wall starts up to one cell early): a sphere near
-    # y = 0 or y = period meets real segments and vertices, so the kernel never shifts walls.
-    extra = 2 if ch.shape == "sawtooth" else ch.cells
-    lines = _wall_polylines(ch, -extra, ch.cells + extra)
+    # Extra cells on each side: a sphere near y = 0 or y = period meets real segments and
+    # vertices, so the kernel never shifts walls.
+    extra = ch.margin_cells
+    lines = wall_polylines(ch, -extra, ch.cells + extra)
     seg_a, seg_b, vp, e1, e2, seg_face, vert_face, joins = [], [], [], [], [], [], [], []
     for pts in lines:
         seg_a.append(pts[:-1])
@@ -289,8 +257,8 @@ def wall_clearance(ch: Channel, w: Walls, points: np.ndarray) -> np.ndarray:
     dist = np.concatenate([_nearest_segment(w, points[i:i + step])
                            for i in range(0, len(points), step)] or [np.zeros(0)])
     x, y = points[:, 0], points[:, 1]
-    shift = ch.shift * ch.cell_length if ch.shape == "sawtooth" else 0.0
-    inside = (x < _right_profile(ch, y)) & (x > -_right_profile(ch, y - shift))
+    shift = ch.left_shift
+    inside = (x < ch.right_profile(y)) & (x > -ch.right_profile(y - shift))
     return np.where(inside, dist, -dist)
 
 
@@ -304,34 +272,10 @@ def _nearest_segment(w: Walls, points: np.ndarray) -> np.ndarray:
 
 
 def _check_channel(ch: Channel, radius: float) -> None:
+    """The shape's own checks, then the corridor's: at most MAX_CORRIDOR_RADII long, and
+    longer than two interaction ranges."""
+    ch.check(radius)
     d = 2 * radius
-    if ch.shape == "straight":
-        if ch.width <= d:
-            raise SceneError(f"channel.width = {ch.width:g} m is too narrow for a sphere of "
-                             f"diameter {d:g} m; allowed: width > {d:g}")
-    elif ch.passage_width <= d:
-        raise SceneError(f"channel.passage_width = {ch.passage_width:g} m is too narrow for a "
-                         f"sphere of diameter {d:g} m to pass; allowed: passage_width > {d:g}")
-    disk = math.pi * radius ** 2
-    if ch.shape == "straight":
-        areas, limit = ch.width * ch.length / disk, MAX_STRAIGHT_CELL_AREAS
-        if ch.length > MAX_STRAIGHT_CELL_RADII * radius:
-            most = MAX_STRAIGHT_CELL_RADII * radius
-            raise SceneError(f"channel.length = {ch.length:g} m is {ch.length / radius:.4g} "
-                             f"sphere radii ({radius:g} m); allowed: at most "
-                             f"{MAX_STRAIGHT_CELL_RADII:g} radii, i.e. {most:.4g} m (the packer "
-                             "tries every row count; use more cells for a longer corridor)")
-        what = f"a straight cell of width {ch.width:g} m and length {ch.length:g} m"
-    else:
-        areas, limit = (ch.passage_width + ch.depth) * ch.cell_length / disk, \
-            MAX_SAWTOOTH_CELL_AREAS
-        what = (f"a sawtooth cell of passage_width {ch.passage_width:g} m, depth {ch.depth:g} m "
-                f"and length {ch.cell_length:.4g} m (depth x (tan beta + tan alpha))")
-    if areas > limit:
-        raise SceneError(f"channel: {what} holds {areas:.4g} sphere areas (pi R^2 with "
-                         f"particles.radius = {radius:g} m); allowed: at most {limit:g} (packing "
-                         "a cell costs steeply more with its size; the standard cell holds 28): "
-                         "use smaller cells, more of them")
     if ch.period > MAX_CORRIDOR_RADII * radius:
         raise SceneError(f"channel: the corridor (cells x cell length = {ch.period:.4g} m) is "
                          f"{ch.period / radius:.4g} sphere radii long; allowed: at most "
@@ -339,27 +283,23 @@ def _check_channel(ch: Channel, radius: float) -> None:
     # The pair kernel uses the minimum image along y: the corridor must be longer than two
     # interaction ranges (diameter plus the neighbour-list skin).
     if ch.period <= 2.0 * d * (1.0 + SKIN_FRACTION):
-        longer = ("channel.length" if ch.shape == "straight" else
-                  "channel.depth, beta_deg or alpha_deg: L = depth (tan beta + tan alpha)")
         raise SceneError(f"channel period {ch.period:g} m (channel.cells x cell length) is too "
                          f"short for spheres of diameter {d:g} m; allowed: more than "
                          f"{2 * d * (1 + SKIN_FRACTION):g} m (add cells, or lengthen the cell: "
-                         f"{longer})")
+                         f"{ch.lengthen})")
 
 
 @lru_cache(maxsize=64)
 def channel_geometry(ch: Channel, radius: float) -> ChannelGeometry:
     """The geometry of ``ch`` for spheres of ``radius`` [m] (cached: channels are frozen)."""
-    from .packing import cell_packing
-
     _check_channel(ch, radius)
-    walls = _build_walls(ch, radius)
-    sites = cell_packing(ch, radius, lambda pts: wall_clearance(ch, walls, pts))
+    walls = build_walls(ch, radius)
+    sites = ch.cell_sites(radius, lambda pts: wall_clearance(ch, walls, pts))
     if len(sites) == 0:
         raise SceneError(f"the channel's cells ({ch.cell_length:.3g} m long) hold no sphere of "
                          f"radius {radius:g} m; allowed: cells a dense packing can put a sphere in "
                          "(deepen the teeth or widen the passage)")
     return ChannelGeometry(channel=ch, radius=radius,
-                           polylines=tuple(_wall_polylines(ch, 0, ch.cells)), walls=walls,
+                           polylines=tuple(wall_polylines(ch, 0, ch.cells)), walls=walls,
                            period=ch.period, cell_length=ch.cell_length, cells=ch.cells,
                            cell_sites=sites)

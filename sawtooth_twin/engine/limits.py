@@ -5,7 +5,8 @@ delta_max = (5 m_eff v_ref^2 / (4 rho))^(2/5) with rho = k_n / sqrt(d); there th
 stiffness is 1.5 rho sqrt(delta_max), its angular frequency omega = sqrt(1.5 rho sqrt(delta_max)
 / m_eff), and its damping rate gamma_n sqrt(delta_max / d). A scene is refused when omega dt or the
 damping rate times dt exceed half the integrator's stability limit (gear5 with one corrector
-pass: omega dt < 0.8, rate dt < 0.16; velocity Verlet: omega dt < 2), or when delta_max exceeds
+pass: omega dt < 0.8, rate dt < 0.16; velocity Verlet: omega dt < 2; the table in
+``integrators.py``), or when delta_max exceeds
 MAX_OVERLAP_FRACTION of d (contacts too soft for the drive: the model stops meaning anything).
 """
 from __future__ import annotations
@@ -14,13 +15,12 @@ import math
 from dataclasses import dataclass
 
 from ..errors import SimulationUnstable
+from .integrators import INTEGRATORS
 from .scene import Scene
 
 MAX_OVERLAP_FRACTION = 0.25
 RUNAWAY_SPEED_FACTOR = 10.0
 _SAFETY = 0.5
-# (omega dt, damping rate dt) at which the integrator itself goes unstable
-STABILITY_LIMITS = {"gear5": (0.8, 0.16), "verlet": (2.0, 2.0)}
 
 
 @dataclass(frozen=True)
@@ -59,7 +59,8 @@ def contact_scales(scene: Scene) -> list[ContactScale]:
         laws.append(("sphere-sphere", scene.particle_contacts, p.mass / 2.0))
     if scene.wall_contacts is not None:
         laws.append(("sphere-wall", scene.wall_contacts, p.mass))
-    omega_lim, rate_lim = STABILITY_LIMITS[scene.integrator.method]
+    integ = INTEGRATORS[scene.integrator.method]
+    omega_lim, rate_lim = integ.omega_dt_limit, integ.rate_dt_limit
     out = []
     for kind, law, m_eff in laws:
         rho = law.k_n / math.sqrt(p.diameter)

@@ -2,44 +2,26 @@
 
 A block that is absent from the scene is ``None`` here, and the engine compiles no code for it
 (see ``plan.py``). Degrees exist only in keys ending in ``_deg``; they are converted once, here.
+The channel block is read by its shape (``channels/``), the bounds of every number are
+``BOUNDS`` (read by ``bounds.py``), the integrators are ``integrators.INTEGRATORS``.
 """
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
-import yaml
 
 from ..errors import SceneError
+from ..resources import load_yaml
+from .bounds import Bound, Reader, check_keys
+from .channels import SHAPES, Channel
+from .geometry import channel_geometry
+from .integrators import INTEGRATORS
 from .proximity import closest_pair
-
-
-class YamlLoader(yaml.SafeLoader):
-    """PyYAML follows YAML 1.1, where ``1.0e4`` and ``1e+4`` are strings; accept YAML 1.2 floats."""
-
-
-YamlLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)?
-                   |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-                   |[-+]?\.(?:inf|Inf|INF)
-                   |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."),
-)
-
-
-def load_yaml(text: str, *, source: str) -> Any:
-    """Parse YAML text with :class:`YamlLoader`; SceneError naming ``source`` if invalid. An
-    empty document gives {}."""
-    try:
-        data = yaml.load(text, Loader=YamlLoader)
-    except yaml.YAMLError as exc:
-        raise SceneError(f"{source}: not valid YAML: {exc}") from exc
-    return data if data is not None else {}
+from .restitution import REACHABLE, UnreachableRestitution, damping_for_restitution
 
 
 @dataclass(frozen=True)
@@ -107,37 +89,6 @@ class Drive:
 
 
 @dataclass(frozen=True)
-class Channel:
-    """Periodic corridor along y. Lengths [m], angles [rad].
-
-    sawtooth: ``cells`` cells of length L = depth (tan beta + tan alpha), passage width w, tooth
-    depth h; the left wall is shifted along y by shift * L. straight: flat walls ``width`` apart,
-    periodic over ``length``.
-    """
-    shape: str
-    cells: int = 1
-    passage_width: float = 0.0
-    depth: float = 0.0
-    alpha: float = 0.0
-    beta: float = 0.0
-    shift: float = 0.0
-    width: float = 0.0
-    length: float = 0.0
-
-    @property
-    def cell_length(self) -> float:
-        """L [m]."""
-        if self.shape == "straight":
-            return self.length
-        return self.depth * (math.tan(self.beta) + math.tan(self.alpha))
-
-    @property
-    def period(self) -> float:
-        """Periodic length of the whole corridor [m]."""
-        return self.cells * self.cell_length
-
-
-@dataclass(frozen=True)
 class Integrator:
     """method: 'gear5' or 'verlet'; dt [s]."""
     method: str
@@ -182,22 +133,12 @@ class Scene:
 
 # ----------------------------------------------------------------------------- bounds
 
-@dataclass(frozen=True)
-class Bound:
-    """The values a scene number may take: [lo, hi] ((lo, hi] with ``lo_open``) in ``unit``,
-    and why: the message of a refusal quotes both."""
-    lo: float
-    hi: float
-    unit: str
-    why: str
-    lo_open: bool = False
-
-
 # Every length, rate and count a scene holds is bounded to what the engine can hold and still
 # mean something: finite products everywhere (k_n delta^1.5, m v^2, 1/m), arrays that fit in
 # memory, set-up work of at most a few seconds. Each range is decades wider than any scene in
-# config/, the reports and the tests. geometry.py bounds what depends on several keys (the
-# cell in sphere areas, the corridor in radii); _validate the rest (sphere count, drive vs dt).
+# config/, the reports and the tests. The channel shapes bound what depends on several keys
+# (the cell in sphere areas, the corridor in radii); _validate the rest (sphere count, drive vs
+# dt). A channel shape adds the bounds of its own lengths.
 # about 2 kB of engine arrays per sphere: 0.2 GB; 7 ns per sphere and step: 1/70 of real time
 MAX_SPHERES = 100_000
 MAX_CELLS = 1_000      # 4 wall segments per cell; the largest benchmarked corridor has 800
@@ -222,114 +163,21 @@ BOUNDS: dict[str, Bound] = {
                              "the paper"),
     "channel.cells": Bound(1, MAX_CELLS, "", "4 wall segments each; the benchmarks go "
                            "to 800"),
-    "channel.passage_width": Bound(0.0, 10.0, "m", "a table-top channel", lo_open=True),
-    "channel.depth": Bound(0.0, 10.0, "m", "a table-top channel", lo_open=True),
-    "channel.width": Bound(0.0, 10.0, "m", "a table-top channel", lo_open=True),
-    "channel.length": Bound(0.0, 10.0, "m", "a table-top channel", lo_open=True),
+    **{key: b for shape in SHAPES.values() for key, b in shape.bounds.items()},
     "integrator.dt": Bound(1e-9, 1e-2, "s", "below 1e-9 s a simulated second takes 1e9 "
                            "steps; the accuracy study's finest reference is 1e-7 s"),
 }
 
 
-def bound_of(name: str) -> Bound | None:
-    """The Bound of a dotted scene key (contacts.particle.k_n -> contacts.*.k_n), if any."""
-    return BOUNDS.get(re.sub(r"^contacts\.[^.]+\.", "contacts.*.", name))
-
-
-def _num_text(x: float | None, missing: str) -> str:
-    """1.0 as 1.0 (as the messages always had it), 1e12 as 1e+12, not 1000000000000.0."""
-    if x is None:
-        return missing
-    return str(x) if x == 0 or not math.isfinite(x) or 1e-4 <= abs(x) < 1e6 else f"{x:.6g}"
-
-
-def _range_text(lo: float | None, hi: float | None, lo_open: bool, unit: str = "") -> str:
-    text = f"{'(' if lo_open else '['}{_num_text(lo, '-inf')}, {_num_text(hi, 'inf')}]"
-    return f"{text} {unit}" if unit else text
-
-
-def _narrowed(name: str, lo: float | None, hi: float | None, lo_open: bool
-              ) -> tuple[float | None, float | None, bool, str]:
-    """The caller's range intersected with BOUNDS[name]: (lo, hi, lo_open, ' (why)')."""
-    b = bound_of(name)
-    if b is None:
-        return lo, hi, lo_open, ""
-    if lo is None or b.lo > lo:
-        lo, lo_open = b.lo, b.lo_open
-    elif b.lo == lo:
-        lo_open = lo_open or b.lo_open
-    hi = b.hi if hi is None else min(hi, b.hi)
-    return lo, hi, lo_open, f" ({b.why})"
-
-
-def check_bound(name: str, value: float) -> None:
-    """SceneError unless ``value`` is inside BOUNDS[name] (used on dataclasses that did not
-    come through the parser: Scene.with_changes)."""
-    b = bound_of(name)
-    if b is None:
-        return
-    ok = (value > b.lo if b.lo_open else value >= b.lo) and value <= b.hi
-    if not ok:  # also NaN
-        raise SceneError(f"{name} = {value!r} is outside the allowed range "
-                         f"{_range_text(b.lo, b.hi, b.lo_open, b.unit)} ({b.why})")
+READ = Reader(BOUNDS)  # reads every number of a scene against BOUNDS
+bound_of = READ.bound_of
+check_bound = READ.check
 
 
 # ----------------------------------------------------------------------------- parsing helpers
 
-INTEGRATORS = ("gear5", "verlet")
-SHAPES = ("sawtooth", "straight")
 _TOP_KEYS = ("seed", "particles", "contacts", "base", "drive", "channel", "integrator")
-
-
-def _check_keys(block: Any, where: str, allowed: tuple[str, ...]) -> Mapping[str, Any]:
-    if not isinstance(block, Mapping):
-        raise SceneError(f"{where}: expected a mapping with keys {', '.join(allowed)}, "
-                         f"got {type(block).__name__}")
-    unknown = [k for k in block if k not in allowed]
-    if unknown:
-        raise SceneError(f"{where}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
-    return block
-
-
-def _number(block: Mapping[str, Any], key: str, where: str, *, lo: float | None = None,
-            hi: float | None = None, lo_open: bool = False, default: float | None = None,
-            required: bool = True) -> float | None:
-    """Read a finite float in [lo, hi] (or (lo, hi] with ``lo_open``), narrowed to the key's
-    BOUNDS, naming the allowed range."""
-    name = f"{where}.{key}"
-    lo, hi, lo_open, why = _narrowed(name, lo, hi, lo_open)
-    b = bound_of(name)
-    rng = _range_text(lo, hi, lo_open, b.unit if b else "")
-    if key not in block:
-        if required and default is None:
-            raise SceneError(f"{name} is missing; allowed range {rng}")
-        return default
-    value = block[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SceneError(f"{name} must be a number in {rng}, got {value!r}")
-    value = float(value)
-    ok = math.isfinite(value)
-    if ok and lo is not None:
-        ok = value > lo if lo_open else value >= lo
-    if ok and hi is not None:
-        ok = value <= hi
-    if not ok:
-        raise SceneError(f"{name} = {value!r} is outside the allowed range {rng}{why}")
-    return value
-
-
-def _integer(block: Mapping[str, Any], key: str, where: str, *, lo: int, default: int | None = None
-             ) -> int | None:
-    name = f"{where}.{key}"
-    if key not in block:
-        return default
-    value = block[key]
-    b = bound_of(name)
-    allowed = f"in [{lo}, {b.hi}] ({b.why})" if b else f">= {lo}"
-    if isinstance(value, bool) or not isinstance(value, int) or value < lo \
-            or (b is not None and value > b.hi):
-        raise SceneError(f"{name} must be an integer {allowed}, got {value!r}")
-    return int(value)
+_CHANNEL_KEYS = ("shape", *dict.fromkeys(k for s in SHAPES.values() for k in s.keys))
 
 
 def _array(block: Mapping[str, Any], key: str, where: str) -> np.ndarray | None:
@@ -354,12 +202,12 @@ def _array(block: Mapping[str, Any], key: str, where: str) -> np.ndarray | None:
 
 
 def _parse_scene(data: Mapping[str, Any]) -> Scene:
-    data = _check_keys(data, "scene", _TOP_KEYS)
-    seed = _integer(data, "seed", "scene", lo=0, default=0)
+    data = check_keys(data, "scene", _TOP_KEYS)
+    seed = READ.integer(data, "seed", "scene", lo=0, default=0)
 
     if "particles" not in data:
         raise SceneError("scene.particles is missing: radius, density and fill, count or positions")
-    p = _check_keys(data["particles"], "particles",
+    p = check_keys(data["particles"], "particles",
                     ("radius", "density", "fill", "count", "tracer_fraction",
                      "initial_speed", "positions", "velocities", "spins"))
     given = [k for k in ("fill", "count", "positions") if k in p]
@@ -371,74 +219,44 @@ def _parse_scene(data: Mapping[str, Any]) -> Scene:
         raise SceneError("particles: give either initial_speed or explicit velocities/spins, "
                          "not both")
     particles = Particles(
-        radius=_number(p, "radius", "particles", lo=0.0, lo_open=True),
-        density=_number(p, "density", "particles", lo=0.0, lo_open=True),
-        fill=_number(p, "fill", "particles", lo=0.0, hi=1.0, lo_open=True, required=False),
-        count=_integer(p, "count", "particles", lo=1),
-        tracer_fraction=_number(p, "tracer_fraction", "particles", lo=0.0, hi=1.0, default=0.0),
-        initial_speed=_number(p, "initial_speed", "particles", lo=0.0, default=0.0),
+        radius=READ.number(p, "radius", "particles", lo=0.0, lo_open=True),
+        density=READ.number(p, "density", "particles", lo=0.0, lo_open=True),
+        fill=READ.number(p, "fill", "particles", lo=0.0, hi=1.0, lo_open=True, required=False),
+        count=READ.integer(p, "count", "particles", lo=1),
+        tracer_fraction=READ.number(p, "tracer_fraction", "particles", lo=0.0, hi=1.0, default=0.0),
+        initial_speed=READ.number(p, "initial_speed", "particles", lo=0.0, default=0.0),
         positions=positions,
         velocities=_array(p, "velocities", "particles"),
         spins=_array(p, "spins", "particles"),
     )
 
-    contacts = _check_keys(data.get("contacts", {}), "contacts", ("particle", "wall"))
+    contacts = check_keys(data.get("contacts", {}), "contacts", ("particle", "wall"))
     laws = {kind: _contact_law(contacts[kind], f"contacts.{kind}")
             for kind in ("particle", "wall") if kind in contacts}
 
     base = None
     if "base" in data:
-        b = _check_keys(data["base"], "base", ("mu_s", "mu_d", "gravity"))
-        base = Base(mu_s=_number(b, "mu_s", "base", lo=0.0),
-                    mu_d=_number(b, "mu_d", "base", lo=0.0),
-                    gravity=_number(b, "gravity", "base", lo=0.0, lo_open=True, default=9.81))
+        b = check_keys(data["base"], "base", ("mu_s", "mu_d", "gravity"))
+        base = Base(mu_s=READ.number(b, "mu_s", "base", lo=0.0),
+                    mu_d=READ.number(b, "mu_d", "base", lo=0.0),
+                    gravity=READ.number(b, "gravity", "base", lo=0.0, lo_open=True, default=9.81))
 
     drive = None
     if "drive" in data:
-        d = _check_keys(data["drive"], "drive", ("amplitude", "frequency"))
-        drive = Drive(amplitude=_number(d, "amplitude", "drive", lo=0.0),
-                      frequency=_number(d, "frequency", "drive", lo=0.0))
+        d = check_keys(data["drive"], "drive", ("amplitude", "frequency"))
+        drive = Drive(amplitude=READ.number(d, "amplitude", "drive", lo=0.0),
+                      frequency=READ.number(d, "frequency", "drive", lo=0.0))
 
     channel = None
     if "channel" in data:
-        c = _check_keys(data["channel"], "channel",
-                        ("shape", "cells", "passage_width", "depth", "alpha_deg", "beta_deg",
-                         "shift", "width", "length"))
-        shape = c.get("shape", "sawtooth")
-        if shape not in SHAPES:
-            raise SceneError(f"channel.shape = {shape!r}; allowed: {', '.join(SHAPES)}")
-        if shape == "sawtooth":
-            for key in ("width", "length"):
-                if key in c:
-                    raise SceneError(f"channel.{key} belongs to shape: straight; a sawtooth channel "
-                                     f"takes cells, passage_width, depth, alpha_deg, beta_deg, shift")
-            beta_deg = _number(c, "beta_deg", "channel", lo=0.0, hi=89.0, lo_open=True, default=72.0)
-            channel = Channel(
-                shape=shape,
-                cells=_integer(c, "cells", "channel", lo=1, default=10),
-                passage_width=_number(c, "passage_width", "channel", lo=0.0, lo_open=True),
-                depth=_number(c, "depth", "channel", lo=0.0, lo_open=True),
-                alpha=math.radians(_number(c, "alpha_deg", "channel", lo=0.0, hi=beta_deg,
-                                           default=0.0)),
-                beta=math.radians(beta_deg),
-                shift=_number(c, "shift", "channel", lo=0.0, hi=1.0, default=0.0))
-        else:
-            for key in ("passage_width", "depth", "alpha_deg", "beta_deg", "shift"):
-                if key in c:
-                    raise SceneError(f"channel.{key} belongs to shape: sawtooth; a straight channel "
-                                     f"takes width, length (and cells, default 1)")
-            channel = Channel(
-                shape=shape,
-                cells=_integer(c, "cells", "channel", lo=1, default=1),
-                width=_number(c, "width", "channel", lo=0.0, lo_open=True),
-                length=_number(c, "length", "channel", lo=0.0, lo_open=True))
+        channel = _channel(data["channel"])
 
-    integ = _check_keys(data.get("integrator", {}), "integrator", ("method", "dt"))
+    integ = check_keys(data.get("integrator", {}), "integrator", ("method", "dt"))
     method = integ.get("method", "gear5")
-    if method not in INTEGRATORS:
+    if not isinstance(method, str) or method not in INTEGRATORS:
         raise SceneError(f"integrator.method = {method!r}; allowed: {', '.join(INTEGRATORS)}")
     integrator = Integrator(method=method,
-                            dt=_number(integ, "dt", "integrator", lo=0.0, hi=1e-2, lo_open=True,
+                            dt=READ.number(integ, "dt", "integrator", lo=0.0, hi=1e-2, lo_open=True,
                                        default=1e-5))
 
     return _validate(Scene(seed=seed, particles=particles, integrator=integrator,
@@ -446,14 +264,29 @@ def _parse_scene(data: Mapping[str, Any]) -> Scene:
                            base=base, drive=drive, channel=channel))
 
 
+def _channel(block: Any) -> Channel:
+    """The channel of its shape's dataclass; a key of another shape is refused naming both."""
+    c = check_keys(block, "channel", _CHANNEL_KEYS)
+    shape = c.get("shape", "sawtooth")
+    if not isinstance(shape, str) or shape not in SHAPES:
+        raise SceneError(f"channel.shape = {shape!r}; allowed: {', '.join(SHAPES)}")
+    kind = SHAPES[shape]
+    for key in c:
+        if key != "shape" and key not in kind.keys:
+            owner = next(s.shape for s in SHAPES.values() if key in s.keys)
+            raise SceneError(f"channel.{key} belongs to shape: {owner}; a {shape} channel "
+                             f"takes {', '.join(kind.keys)}")
+    return kind.from_block(c, READ)
+
+
 def _contact_law(block: Any, where: str) -> ContactLaw:
     """{k_n, gamma_n} or {k_n, restitution, at_speed}; gamma_n of the latter is solved in
     :func:`_validate` (it needs the particles)."""
-    c = _check_keys(block, where, ("k_n", "gamma_n", "restitution", "at_speed"))
-    k_n = _number(c, "k_n", where, lo=0.0, lo_open=True)
+    c = check_keys(block, where, ("k_n", "gamma_n", "restitution", "at_speed"))
+    k_n = READ.number(c, "k_n", where, lo=0.0, lo_open=True)
     by_e = [k for k in ("restitution", "at_speed") if k in c]
     if not by_e:
-        return ContactLaw(k_n=k_n, gamma_n=_number(c, "gamma_n", where, lo=0.0, default=0.0))
+        return ContactLaw(k_n=k_n, gamma_n=READ.number(c, "gamma_n", where, lo=0.0, default=0.0))
     if "gamma_n" in c:
         raise SceneError(f"{where}: give either gamma_n [1/s] or restitution with at_speed "
                          f"[m/s], not both (got gamma_n and {' and '.join(by_e)})")
@@ -463,16 +296,14 @@ def _contact_law(block: Any, where: str) -> ContactLaw:
                          "holds at one approach speed at_speed [m/s] (e of this law falls with "
                          "the speed)")
     return ContactLaw(k_n=k_n, gamma_n=math.nan,
-                      restitution=_number(c, "restitution", where),  # range: in _solved
-                      at_speed=_number(c, "at_speed", where, lo=0.0, lo_open=True))
+                      restitution=READ.number(c, "restitution", where),  # range: in _solved
+                      at_speed=READ.number(c, "at_speed", where, lo=0.0, lo_open=True))
 
 
 def _solved(law: ContactLaw | None, where: str, m_eff: float, d: float) -> ContactLaw | None:
     """A law given by restitution with its gamma_n solved for m_eff [kg] and d [m]."""
     if law is None or law.restitution is None:
         return law
-    from .restitution import REACHABLE, UnreachableRestitution, damping_for_restitution
-
     try:
         gamma_n = damping_for_restitution(law.restitution, at_speed=law.at_speed, k_n=law.k_n,
                                           m_eff=m_eff, d=d)
@@ -486,8 +317,6 @@ def _validate(scene: Scene) -> Scene:
     """Checks that span blocks; resolves ``particles.count`` and the gamma_n of contacts
     given by restitution (from the particles' mass and diameter, every time: a law with
     ``restitution`` set always has its gamma_n derived)."""
-    from .geometry import channel_geometry  # geometry needs the dataclasses above
-
     _check_bounds(scene)
     p, ch = scene.particles, scene.channel
     if scene.base is not None and scene.base.mu_d > scene.base.mu_s:
@@ -551,8 +380,7 @@ def _check_bounds(scene: Scene) -> None:
                ("drive", scene.drive, ("amplitude", "frequency")),
                ("integrator", scene.integrator, ("dt",))]
     if ch is not None:
-        numbers.append(("channel", ch, ("cells", "width", "length") if ch.shape == "straight"
-                        else ("cells", "passage_width", "depth")))
+        numbers.append(("channel", ch, ch.number_keys))
     for where, block, keys in numbers:
         if block is not None:
             for key in keys:

@@ -8,10 +8,10 @@ import numpy as np
 
 from . import limits
 from ..errors import SceneError, SimulationUnstable
+from .integrators import INTEGRATORS
 from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
 from .kernels import step as step_kernel
 from .kernels.base import slave_rolling_spins
-from .kernels.integrators import DAMPING_STABLE_H, STACK_DEPTH
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION, NeighbourList
 from .observables import (Estimate, contact_durations, drift_velocity, mean_estimate,
@@ -88,7 +88,7 @@ class Simulator:
         if p.initial_speed > 0.0:  # drawn last: scenes without it keep their seeded state
             vel, spin = rolling_start(p.initial_speed, p.radius, rng.uniform(0, 2 * math.pi, n))
 
-        depth = STACK_DEPTH[scene.integrator.method]
+        depth = INTEGRATORS[scene.integrator.method].stack_depth
         trans = np.zeros((depth, n, 2))
         rot = np.zeros((depth, n, 2))
         trans[0] = pos
@@ -154,7 +154,8 @@ class Simulator:
             inv_bin=1.0 / geom.walls.bin_size if geom else 0.0,
             wall_reach=wall_list_reach(p.radius),
             slip_hold=(3.5 * base.mu_d * base.gravity * self.dt
-                       / DAMPING_STABLE_H[scene.integrator.method] if base else 0.0))
+                       / INTEGRATORS[scene.integrator.method].damping_stable_h
+                       if base else 0.0))
 
     # ------------------------------------------------------------------ public state
     @property

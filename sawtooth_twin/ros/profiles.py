@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import SceneError
-from ..engine.scene import load_yaml
+from ..resources import load_yaml
 from .twin import COMMAND_RANGES, CommandRejected, checked_value
 
 

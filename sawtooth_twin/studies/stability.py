@@ -277,7 +277,7 @@ def standard_scene() -> dict:
     import yaml
 
     from ..resources import find_scene
-    from ..engine.scene import YamlLoader as SceneLoader  # YAML 1.2 floats, as scene files are read
+    from ..resources import YamlLoader as SceneLoader  # YAML 1.2 floats, as scene files are read
 
     return yaml.load(find_scene("standard").read_text(), Loader=SceneLoader)
 

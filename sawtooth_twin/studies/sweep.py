@@ -89,7 +89,7 @@ from ..errors import SceneError, SimulationUnstable
 from ..engine.geometry import FACES
 from ..resources import config_dirs, find_scene
 from ..engine.scene import Scene
-from ..engine.scene import YamlLoader as SceneLoader  # YAML 1.2 floats (1.0e4) exactly as scene files
+from ..resources import YamlLoader as SceneLoader  # YAML 1.2 floats (1.0e4) exactly as scene files
 from ..engine.simulator import Simulator
 
 # per face of the side walls: collisions that ended on it, and the fraction above 90 deg

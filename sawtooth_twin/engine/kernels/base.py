@@ -20,7 +20,7 @@ def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg, hold):
 
     hold: the slip [in the units of (sx, sy)] below which the direction used last is kept.
     Friction damps the slip across its direction at the rate (7/2) mu_d g / |v_w|, which
-    diverges as the slip goes to zero; below (7/2) mu_d g dt / DAMPING_STABLE_H the
+    diverges as the slip goes to zero; below (7/2) mu_d g dt / damping_stable_h (``engine/integrators.py``) the
     integrator cannot follow that direction (gear5 swings it sideways, period 2, and the slip
     settles near the hold value instead of reaching zero). With the direction held, the slip
     moves smoothly and ``slip_reversed`` sees it cross zero.

@@ -5,16 +5,12 @@ loops over the 2n degrees of freedom vectorise. gear5 (K = 6): Gear's 5th-order 
 equations, one corrector pass, coefficients for velocity-dependent forces (Allen & Tildesley;
 Poeschel & Schwager). verlet (K = 3): velocity Verlet; forces that depend on velocity see
 v(t) + dt a(t). Where an axis has no force, Gear's corrector shrinks r_3..r_5 geometrically:
-the step kernel flushes what would become subnormal (``fpenv``).
+the step kernel flushes what would become subnormal (``fpenv``). What Python needs to know of
+each (stack depth, stability limits) is the table in ``engine/integrators.py``.
 """
 from .jit import inline_kernel
 
 GEAR_ALPHA = (3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0)
-STACK_DEPTH = {"gear5": 6, "verlet": 3}
-# Largest h = lambda dt at which each integrator is stable on a damping force a = -lambda v
-# evaluated at its predicted velocity (spectral radius of its one-step map; gear5 goes
-# unstable through the eigenvalue -1, a period-2 oscillation). Used by base.kondic_friction.
-DAMPING_STABLE_H = {"gear5": 0.1633, "verlet": 1.0}
 
 
 @inline_kernel

@@ -3,13 +3,12 @@
 A packing of cell 0 (centres with y in [0, L), L = ``channel.cell_length``) is valid when every
 centre is at least the radius R from every wall (``clearance(p) >= R``) and every pair of centres,
 periodic images along y with period L included, is at least 2R apart: the cell's packing then
-tiles the whole corridor.
+tiles the whole corridor. :func:`cell_packing` checks whatever a shape's packer returns against
+that; the packers are the shapes' (``Channel.packed_sites``): the straight channel's rows are
+analytic (``straight.py``), the sawtooth's come from the swelling search here.
 
-straight channel: analytic hexagonal rows, the best of the two lattice orientations (rows along
-the axis or across it), each made commensurate with the period.
-
-sawtooth channel: "grow and compress" (a Lubachevsky-Stillinger-like swelling). For a candidate
-count N, random centres are relaxed with L-BFGS-B on the soft overlap energy
+"Grow and compress" (a Lubachevsky-Stillinger-like swelling): for a candidate count N, random
+centres are relaxed with L-BFGS-B on the soft overlap energy
 
     E = sum_pairs max(0, 2r - r_ij)^2 + sum_i sum_segments max(0, r - d_ik)^2
 
@@ -17,7 +16,8 @@ count N, random centres are relaxed with L-BFGS-B on the soft overlap energy
 ``_Cell.energies``), and r is raised step by step, warm-started, while E still relaxes to zero.
 N fits when r reaches R (times 1 + 1e-6); the packing is then verified strictly. Counts are
 tried upwards from an area-based guess (downwards if that already fails) until no seeded
-restart fits. The result is deterministic: every restart has a fixed seed.
+restart fits. The result is deterministic: every restart has a fixed seed. It works for any
+shape whose walls ``geometry.build_walls`` builds; only the sawtooth uses it.
 """
 from __future__ import annotations
 
@@ -25,19 +25,22 @@ import hashlib
 import math
 import os
 from contextlib import contextmanager
-from dataclasses import replace
+from dataclasses import fields, replace
 from functools import lru_cache
 from pathlib import Path
-from typing import Callable, Iterator
+from typing import TYPE_CHECKING, Callable, Iterator
 
 import numpy as np
 import scipy
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
-from ..errors import SceneError
-from .proximity import closest_pair
-from .scene import Channel
+from ...errors import SceneError
+from ..geometry import build_walls, wall_clearance
+from ..proximity import closest_pair
+
+if TYPE_CHECKING:  # a type only: the shapes import this module
+    from .base import Channel
 
 # The final relaxation uses r = R (1 + _SAFETY): the packing is then strictly valid at R with
 # room for round-off, and the sites never sit exactly in contact.
@@ -71,25 +74,17 @@ PACKING_BUDGET = 2e8
 def cell_packing(channel: Channel, radius: float,
                  clearance: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
     """(n, 2) [m] sphere centres of a dense packing of ONE cell (cell 0, y in [0, L) with
-    L = channel.cell_length), as many spheres as the method can fit.
+    L = channel.cell_length), as many spheres as the shape's packer can fit.
 
     radius [m]: sphere radius R. clearance: (k, 2) [m] points -> (k,) [m] signed distance to the
     nearest wall (negative outside), L-periodic in y. The result satisfies clearance >= R and
     all pair distances (y-periodic images with period L included) >= 2R; it is checked against
     ``clearance`` and a ValueError is raised if that callable disagrees with the channel's walls.
     Results are cached per cell shape and radius (the number of cells plays no part); the
-    returned array is a fresh copy. A sawtooth cell whose packing would exceed PACKING_BUDGET
-    raises SceneError.
+    returned array is a fresh copy. A cell whose packing would exceed PACKING_BUDGET raises
+    SceneError.
     """
-    if channel.shape == "straight":
-        sites = _straight_packing(float(channel.width), float(channel.length), float(radius))
-    elif channel.shape == "sawtooth":
-        sites, refusal = _sawtooth_packing(replace(channel, cells=1), float(radius))
-        if refusal:
-            raise SceneError(refusal)
-    else:
-        raise ValueError(f"unknown channel shape {channel.shape!r}")
-    sites = np.array(sites, dtype=np.float64)  # copy: the cached array stays untouched
+    sites = np.array(channel.packed_sites(float(radius)), dtype=np.float64)  # a fresh copy
     problem = packing_violation(sites, channel.cell_length, radius, clearance)
     if problem:
         raise ValueError(f"cell_packing: the packing is not valid for the given clearance: "
@@ -137,67 +132,8 @@ def packing_violation(sites: np.ndarray, period: float, radius: float,
     return ""
 
 
-# ----------------------------------------------------------------------------- straight channel
+# ----------------------------------------------------------------------------- the swelling search
 
-@lru_cache(maxsize=64)
-def _straight_packing(width: float, length: float, radius: float) -> np.ndarray:
-    """Hexagonal rows [m] between flat walls at x = +-width/2 [m], periodic over ``length`` [m]:
-    the best of rows along the axis and rows across it, each commensurate with the period."""
-    span = width - 2.0 * radius  # room for the centres across the channel
-    if span < 0.0 or length < 2.0 * radius:
-        return np.zeros((0, 2))
-    cands = [_rows_along_y(span, length, radius, n)
-             for n in range(1, int(length / (2.0 * radius) * (1 + 1e-12)) + 1)]
-    cands += [_rows_across(span, length, radius, m)
-              for m in range(1, int(length / radius * (1 + 1e-12)) + 1)]
-    out = max(cands, key=len).copy()  # first of the largest: deterministic
-    out[:, 1] = np.mod(out[:, 1], length)
-    out[out[:, 1] >= length, 1] = 0.0  # np.mod can round up to exactly L
-    out = out[np.lexsort((out[:, 0], out[:, 1]))]
-    out.setflags(write=False)
-    return out
-
-
-def _fit(extent: float, spacing: float) -> int:
-    """How many points, ``spacing`` apart, fit in [0, extent] (exact fits count)."""
-    return int(math.floor(extent / spacing * (1.0 + 1e-12))) + 1 if extent >= 0.0 else 0
-
-
-def _rows_along_y(span: float, length: float, radius: float, n: int) -> np.ndarray:
-    """Rows parallel to the axis with n spheres each, spaced a = L/n >= 2R so that a row closes
-    on itself over the period; neighbouring rows are staggered by a/2 and as close as that
-    allows. ``span`` [m]: the x range open to centres."""
-    a = length / n
-    # Adjacent rows: dx^2 + (a/2)^2 >= (2R)^2; rows two apart share their y values: dx >= R.
-    dx = max(math.sqrt(max(4.0 * radius ** 2 - a ** 2 / 4.0, 0.0)), radius)
-    rows = _fit(span, dx)
-    x0 = -0.5 * (rows - 1) * dx  # the block of rows is centred across the channel
-    pts = [(x0 + k * dx, (k % 2) * a / 2.0 + j * a) for k in range(rows) for j in range(n)]
-    return np.array(pts, dtype=np.float64).reshape(-1, 2)
-
-
-def _rows_across(span: float, length: float, radius: float, m: int) -> np.ndarray:
-    """m rows perpendicular to the axis, b = L/m apart; in-row spacing c >= 2R. Rows closer
-    than 2R alternate by c/2 (with c widened until neighbours are 2R apart), which needs an
-    even m to close over the period and b >= R (rows two apart share their x values)."""
-    b = length / m
-    if b >= 2.0 * radius:
-        c, stagger = 2.0 * radius, False
-    elif m % 2 == 0 and b >= radius:
-        c, stagger = max(2.0 * radius, 2.0 * math.sqrt(4.0 * radius ** 2 - b ** 2)), True
-    else:
-        return np.zeros((0, 2))
-    offsets = (0.0, c / 2.0) if stagger else (0.0,)
-    counts = [_fit(span - off, c) for off in offsets]
-    # Centre the whole pattern: its x extent runs from 0 to the last centre of either row kind.
-    extent = max(off + (cnt - 1) * c for off, cnt in zip(offsets, counts) if cnt > 0)
-    x0 = -0.5 * extent
-    pts = [(x0 + offsets[k % len(offsets)] + j * c, k * b)
-           for k in range(m) for j in range(counts[k % len(offsets)])]
-    return np.array(pts, dtype=np.float64).reshape(-1, 2)
-
-
-# ----------------------------------------------------------------------------- sawtooth channel
 
 @contextmanager
 def _single_thread_blas() -> Iterator[None]:
@@ -208,22 +144,20 @@ def _single_thread_blas() -> Iterator[None]:
 
 
 class _Cell:
-    """Soft-sphere model of one periodic sawtooth cell, lengths in units of the radius R.
+    """Soft-sphere model of one periodic cell, lengths in units of the radius R.
 
     Works on a batch of K independent configurations at once (the seeded restarts): for such
     small systems numpy's per-call overhead dominates, so K restarts cost little more than one.
-    The walls come from ``geometry._build_walls`` on a three-cell copy of the channel, and
+    The walls come from ``geometry.build_walls`` on a three-cell copy of the channel, and
     centres are moved into its middle cell, so the nearest wall point is among the segments
     whatever the shift (the geometry is L-periodic: this changes no distance).
     """
 
     def __init__(self, ch: Channel, radius: float, budget: float = math.inf) -> None:
-        from .geometry import _build_walls, _right_profile  # geometry imports us lazily
-
         self.ch, self.R = ch, radius
         self.budget, self.spent = budget, 0.0  # work terms (see PACKING_BUDGET)
         self.L = ch.cell_length / radius
-        walls = _build_walls(replace(ch, cells=3), radius)
+        walls = build_walls(replace(ch, cells=3), radius)
         a, e, ln = walls.seg_a / radius, walls.seg_e, walls.seg_len / radius
         b = a + ln[:, None] * e
         # Only segments that can be within reach of a centre in the middle cell (radii up to
@@ -233,8 +167,7 @@ class _Cell:
         self.ax, self.ay = a[keep, 0], a[keep, 1]
         self.ex, self.ey = e[keep, 0], e[keep, 1]
         self.seg_len = ln[keep]
-        self._profile = _right_profile
-        self.shift_m = ch.shift * ch.cell_length
+        self.shift_m = ch.left_shift
         self.x_max = float(np.max(np.abs(a[:, 0])))
         self._eye: dict[int, np.ndarray] = {}
         # The minimum image suffices while L > 4r; shorter cells also need the next images.
@@ -261,8 +194,8 @@ class _Cell:
     def _inside(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """The geometry's own inside test (as in ``geometry.wall_clearance``), in units of R."""
         ym = y * self.R
-        return (x * self.R < self._profile(self.ch, ym)) & \
-            (x * self.R > -self._profile(self.ch, ym - self.shift_m))
+        return (x * self.R < self.ch.right_profile(ym)) & \
+            (x * self.R > -self.ch.right_profile(ym - self.shift_m))
 
     def energies(self, p: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Soft overlap energy [R^2] of each configuration p (K, n, 2) [R] at its radius r (K,)
@@ -411,10 +344,8 @@ class _Cell:
 
 def _try_count(cell: _Cell, n: int) -> np.ndarray | None:
     """A strictly valid packing [m] of n spheres in the cell, or None if no restart fits."""
-    from .geometry import _build_walls, wall_clearance
-
     ch, R = cell.ch, cell.R
-    walls = _build_walls(ch, R)
+    walls = build_walls(ch, R)
     p, r = cell.grow(n, list(range(_RESTARTS)), 1.0 + _SAFETY, first_only=True)
     for k in np.flatnonzero(r >= 1.0 + _SAFETY):  # lowest seed first: deterministic
         sites = cell.to_sites(p[k])
@@ -425,8 +356,8 @@ def _try_count(cell: _Cell, n: int) -> np.ndarray | None:
 
 def max_radius(channel: Channel, radius: float, n: int, restarts: int = _RESTARTS) -> float:
     """Largest sphere radius [m] (to ~0.1 %) at which the swelling method fits n spheres in one
-    sawtooth cell, probed up to 1.25 * radius [m]: a diagnostic for calibrations (how far a
-    count is from fitting, or how much room it has)."""
+    cell, probed up to 1.25 * radius [m]: a diagnostic for calibrations (how far a count is from
+    fitting, or how much room it has)."""
     cell = _Cell(channel, radius)
     with _single_thread_blas():
         _, r = cell.grow(n, list(range(restarts)), 1.25, first_only=False, step_min=1e-3)
@@ -437,26 +368,33 @@ class _OverBudget(Exception):
     """The packing has spent PACKING_BUDGET."""
 
 
+def swelling_packing(ch: Channel, radius: float, *, what: str, advice: str) -> np.ndarray:
+    """The densest packing [m] (read only) the swelling search finds for one cell of ``ch``
+    (its number of cells plays no part), kept in memory and on disk (see :func:`cache_dir`):
+    a big cell costs its search once per machine, and a refused one its budget. A cell over
+    PACKING_BUDGET raises SceneError, describing the cell as ``what`` and the way out as
+    ``advice``."""
+    sites, refusal = _swelling_packing(replace(ch, cells=1), float(radius), what, advice)
+    if refusal:
+        raise SceneError(refusal)
+    return sites
+
+
 @lru_cache(maxsize=64)
-def _sawtooth_packing(ch: Channel, radius: float) -> tuple[np.ndarray | None, str]:
-    """(sites, '') or (None, why it is refused) for one sawtooth cell (cells = 1), kept in
-    memory and on disk (see :func:`cache_dir`): a big cell costs its search once per machine,
-    and a refused one its budget."""
+def _swelling_packing(ch: Channel, radius: float, what: str, advice: str
+                      ) -> tuple[np.ndarray | None, str]:
+    """(sites, '') or (None, why it is refused) for one cell (cells = 1)."""
     path = cache_dir() / f"{_cache_key(ch, radius)}.npy"
     cached = _load(path, ch, radius)
     if cached is not None:
         return cached
     try:
-        result = _sawtooth_search(ch, radius), ""
+        result = _swelling_search(ch, radius), ""
     except _OverBudget:
         result = None, (
-            f"channel: packing one cell (passage_width {ch.passage_width:g} m, depth "
-            f"{ch.depth:g} m, alpha_deg {math.degrees(ch.alpha):.4g}, beta_deg "
-            f"{math.degrees(ch.beta):.4g}, shift {ch.shift:g}; cell length "
-            f"{ch.cell_length / radius:.3g} sphere radii) exceeds the packer's work budget of "
-            f"{PACKING_BUDGET:.3g} terms (packing.PACKING_BUDGET); allowed: cells it settles "
-            "within it (short, deep cells cost most: lengthen the cell with beta_deg, or make "
-            "it shallower)")
+            f"channel: packing one cell ({what}; cell length {ch.cell_length / radius:.3g} "
+            f"sphere radii) exceeds the packer's work budget of {PACKING_BUDGET:.3g} terms "
+            f"(packing.PACKING_BUDGET); allowed: cells it settles within it ({advice})")
     _store(path, result)
     return result
 
@@ -465,25 +403,24 @@ def cache_dir() -> Path:
     """The packings kept between processes: ``$XDG_CACHE_HOME`` (default ``~/.cache``)
     ``/sawtooth_twin/packing-<hash>``, the hash of the sources a packing depends on and of the
     numpy and scipy versions, so a changed packer never reads an old result."""
-    here = Path(__file__).parent
+    here = Path(__file__).parent  # channels/
     digest = hashlib.sha256(f"numpy {np.__version__} scipy {scipy.__version__}".encode())
-    for src in ("packing.py", "geometry.py", "scene.py", "proximity.py"):
-        digest.update((here / src).read_bytes())
+    for src in [*sorted(here.glob("*.py")), here.parent / "geometry.py",
+                here.parent / "proximity.py"]:
+        digest.update(src.read_bytes())
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     return base / "sawtooth_twin" / f"packing-{digest.hexdigest()[:16]}"
 
 
 def _cache_key(ch: Channel, radius: float) -> str:
-    """The cell's shape exactly (float.hex), without the number of cells."""
-    fields = [ch.shape, *(float(v).hex() for v in (ch.passage_width, ch.depth, ch.alpha,
-                                                    ch.beta, ch.shift, radius))]
-    return hashlib.sha256(" ".join(fields).encode()).hexdigest()[:32]
+    """The cell's shape exactly (float.hex of every field but the number of cells)."""
+    values = [ch.shape, *(float(getattr(ch, f.name)).hex() for f in fields(ch)
+                          if f.name != "cells"), float(radius).hex()]
+    return hashlib.sha256(" ".join(values).encode()).hexdigest()[:32]
 
 
 def _load(path: Path, ch: Channel, radius: float) -> tuple[np.ndarray | None, str] | None:
     """A stored result, checked again (a damaged file is ignored), or None."""
-    from .geometry import _build_walls, wall_clearance
-
     try:
         refused = path.with_suffix(".txt")
         if refused.is_file():
@@ -496,7 +433,7 @@ def _load(path: Path, ch: Channel, radius: float) -> tuple[np.ndarray | None, st
     if sites.dtype != np.float64 or sites.ndim != 2 or sites.shape[1] != 2 \
             or not np.all(np.isfinite(sites)):
         return None
-    walls = _build_walls(ch, radius)
+    walls = build_walls(ch, radius)
     if packing_violation(sites, ch.cell_length, radius, lambda q: wall_clearance(ch, walls, q)):
         return None
     sites.setflags(write=False)
@@ -521,15 +458,15 @@ def _store(path: Path, result: tuple[np.ndarray | None, str]) -> None:
         pass
 
 
-def _sawtooth_search(ch: Channel, radius: float) -> np.ndarray:
-    """The densest packing [m] the swelling search finds for one sawtooth cell."""
+def _swelling_search(ch: Channel, radius: float) -> np.ndarray:
+    """The densest packing [m] the swelling search finds for one cell."""
     cell = _Cell(ch, radius, budget=PACKING_BUDGET)
     if cell.L < 2.0:  # a sphere would overlap its own periodic image
         return np.zeros((0, 2))
     # Start below what the area allows (the sharp tooth corners waste room: dense cells reach
     # about 0.75 of the cell area over the sphere area), go up while a count fits, down if even
     # the start does not.
-    area = (ch.passage_width + ch.depth) * ch.cell_length  # the mean wall profile is w/2 + h/2
+    area = ch.cell_area
     n = max(1, int(_START_FRACTION * area / (math.pi * radius ** 2)))
     with _single_thread_blas():
         best = _try_count(cell, n)
