@@ -36,7 +36,6 @@ from bench.cpu import cpu_model  # noqa: E402
 from bench.stages import PARTS, stage_seconds  # noqa: E402
 from sawtooth_twin import Scene, Simulator  # noqa: E402
 from sawtooth_twin.resources import find_scene  # noqa: E402
-from sawtooth_twin.engine.simulator import compiled_kernel  # noqa: E402
 
 OUT = ROOT / "docs" / "benchmarks"
 
@@ -122,11 +121,9 @@ def main() -> None:
     base = sims["gear5"]
     variants = {"full": base}
     for flag in ("observe", "pairs", "walls", "base"):
-        sim = warmed(standard("gear5"), 0.0)
-        sim.state.restore(base.state)
-        sim.plan = dataclasses.replace(base.plan, **{flag: False})
-        sim._kernel = compiled_kernel(sim.plan)
-        sim._advance(0)
+        # the kernel without that term, continuing from the same state
+        sim = Simulator(standard("gear5"), plan=dataclasses.replace(base.plan, **{flag: False}))
+        sim.set_state(base.state)
         variants[f"without {flag}"] = sim
     for name, per_s in measure(variants, seconds / 2, args.repeats).items():
         rows.append(speed_row("ablation", name, n, per_s, base.dt))

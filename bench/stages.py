@@ -102,9 +102,8 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     loops = _loops(plan.method == "gear5", plan.base, plan.drive, plan.periodic)
     s, nl, prm = sim.state, sim.neighbours.copy(), sim.kernel_params
     n = s.trans.shape[1]
-    tr, rot = s.trans.copy(), s.rot.copy()
+    tr = s.trans.copy()
     tr_f = tr.reshape(tr.shape[0], 2 * n)
-    rot_f = rot.reshape(rot.shape[0], 2 * n)
     pos = s.trans[0].copy()
     vel = sim.velocities
     force = np.zeros((n, 2))
@@ -155,7 +154,7 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     }
     if plan.base:
         jobs["spins"] = lambda k: loops["spins"](k, fresh.rolling, fresh_rot_f, v_f, prm.inv_dt)
-    drive = sim.drive_array
+    drive = sim.drive_terms
     jobs["accelerations"] = lambda k: loops["accel"](k, step, spheres, scratch, force0, prm,
                                                      drive)
     jobs["accelerations: copy"] = lambda k: loops["accel_copy"](k, scratch, force0)

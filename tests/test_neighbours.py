@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.engine import neighbours, simulator
 from sawtooth_twin.engine.kernels.cell_list import build_neighbours
 from sawtooth_twin.engine.neighbours import NeighbourList
 
@@ -107,7 +106,7 @@ def converging_scene(seed=0):
         channel={"shape": "straight", "width": 0.25, "length": 0.3}))
 
 
-def test_growing_the_lists_during_a_run_loses_nothing_and_never_stalls(monkeypatch):
+def test_growing_the_lists_during_a_run_loses_nothing_and_never_stalls():
     """Lists that start with room for 2 pairs, grown again and again while the run records its
     contacts, give the same trajectory and the same recorded contacts as lists with room to
     spare: growth is lossless (no contact start step forgotten), and the pair-event buffer
@@ -117,11 +116,8 @@ def test_growing_the_lists_during_a_run_loses_nothing_and_never_stalls(monkeypat
     assert reference.neighbours.pair_start[-1] == 0
     reference.run(0.3)
     assert len(reference.pair_events) > 20  # contacts ended and were recorded
-    monkeypatch.setattr(neighbours, "INITIAL_PAIRS_PER_SPHERE", 0)
-    monkeypatch.setattr(neighbours, "INITIAL_WALL_ITEMS_PER_SPHERE", 0)
-    monkeypatch.setattr(neighbours, "MIN_CAPACITY", 2)
-    monkeypatch.setattr(simulator, "MIN_PAIR_EVENTS", 1)  # buffer sized by the list alone
-    sim = Simulator(converging_scene())
+    # room for 2 entries, and a pair-event buffer sized by the list alone
+    sim = Simulator(converging_scene(), list_capacity=2, min_pair_events=1)
     assert sim.neighbours.pair_capacity == 2
     sim.run(0.3)
     assert sim.neighbours.pair_capacity >= 2 ** 6  # grown at least five times, mid-run

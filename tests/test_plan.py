@@ -2,13 +2,12 @@
 import dataclasses
 import functools
 
-import numba
 import pytest
 
 from sawtooth_twin import Scene
-from sawtooth_twin.engine.kernels.jit import JIT_OPTIONS
+from sawtooth_twin.engine.kernels.step import make_step_kernel
 from sawtooth_twin.engine.plan import Plan
-from sawtooth_twin.engine.simulator import Simulator, compiled_kernel
+from sawtooth_twin.engine.simulator import Simulator
 
 from conftest import scene_dict
 
@@ -31,11 +30,8 @@ def test_plan_follows_the_blocks():
 def machine_code_size(plan: Plan) -> int:
     """Lines of assembly of the step kernel compiled afresh for ``plan`` (a kernel loaded from
     numba's disk cache keeps no assembly)."""
-    sim = Simulator(Scene.from_dict(FULL))  # any scene: only the kernel's signature is used
-    fresh = numba.njit(**{**JIT_OPTIONS, "cache": False})(compiled_kernel(plan).py_func)
-    sim._kernel = fresh
-    sim.plan = plan
-    sim.run(1e-4)
+    fresh = make_step_kernel(plan, cache=False)
+    Simulator(Scene.from_dict(FULL), plan=plan, kernel=fresh).run(1e-4)
     (sig,) = fresh.signatures
     return fresh.inspect_asm(sig).count("\n")
 

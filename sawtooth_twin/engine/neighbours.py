@@ -18,6 +18,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from .kernels.layout import ListArrays
+
 SKIN_FRACTION = 0.1
 # Initial capacities, per sphere (a half list within 1.1 d holds at most about 3 pairs per
 # sphere without deep overlaps; a sphere has at most 3 wall items, most have none); overflow
@@ -96,6 +98,13 @@ class NeighbourList:
         """(k, 2) int64 the listed pairs (i, j), i < j, in list order."""
         k = int(self.pair_start[-1])
         return np.column_stack([self.pair_i[:k], self.pair_j[:k]])
+
+    def kernel_arrays(self) -> ListArrays:
+        """The lists as the step kernel reads and rebuilds them (views, not copies)."""
+        return ListArrays(self.pair_start, self.pair_i, self.pair_j, self.pair_since,
+                          self.spare_start, self.spare_j, self.spare_since, self.wall_start,
+                          self.wall_i, self.wall_item, self.ref_positions, self.stale,
+                          self.builds)
 
     def copy(self) -> "NeighbourList":
         return NeighbourList(**{f.name: getattr(self, f.name).copy() for f in fields(self)})

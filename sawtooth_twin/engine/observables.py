@@ -1,10 +1,19 @@
-"""Observables computed from what the simulator samples and the contact events it records."""
+"""Observables: the estimators of what the simulator samples and the contact events it records,
+and the table of a run's observables (``OBSERVABLES``: name, unit, what it needs, the sweep
+column). Adding an observable is one entry in the table, plus its estimator if it needs one.
+"""
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
+
+from .geometry import FACES
+
+if TYPE_CHECKING:  # a type only: the simulator imports the estimators here
+    from .simulator import Simulator
 
 
 @dataclass(frozen=True)
@@ -60,3 +69,84 @@ def mean_estimate(values: np.ndarray) -> Estimate:
         return Estimate(math.nan, math.nan, 0)
     se = float(np.std(values, ddof=1) / math.sqrt(len(values))) if len(values) > 1 else math.nan
     return Estimate(float(values.mean()), se, len(values))
+
+
+# ----------------------------------------------------------------------------- the table
+
+GAMMA_BINS = np.linspace(0.0, 180.0, 19)  # [deg] the histogram of post-collision angles
+
+
+@dataclass(frozen=True)
+class Measured:
+    """What a finished run measured after its warm-up, computed once for all observables:
+    drift (Estimate [m/s]), gamma [deg] and faces (names of ``geometry.FACES``) of the
+    side-wall collisions, contacts (Estimate [s] of the sphere-sphere contact durations)."""
+
+    drift: Estimate
+    gamma: np.ndarray
+    faces: np.ndarray
+    contacts: Estimate
+
+
+@dataclass(frozen=True)
+class Observable:
+    """One observable of a run, a column of the sweep CSVs: ``name``, ``unit``, ``needs``
+    (what the run records for it: ``samples``, the sphere-mean y every sample_interval;
+    ``wall events``, the side-wall contacts; ``pair events``, the sphere-sphere contacts),
+    ``value`` of the run's :class:`Measured` (NaN where undefined) and what it means."""
+
+    name: str
+    unit: str
+    needs: str
+    value: Callable[[Measured], Any]
+    meaning: str
+
+
+def _share_over_90(gamma: np.ndarray) -> float:
+    """Fraction of post-collision angles [deg] above 90 deg (NaN for none)."""
+    return float(np.mean(gamma > 90.0)) if len(gamma) else math.nan
+
+
+def _by_face(face: str) -> tuple[Observable, Observable]:
+    return (Observable(f"wall_collisions_{face}", "", "wall events",
+                       lambda m: len(m.gamma[m.faces == face]),
+                       f"of the side-wall collisions, those that ended on the {face} face "
+                       "(ChannelGeometry.contact_faces)"),
+            Observable(f"gamma_over_90_{face}", "", "wall events",
+                       lambda m: _share_over_90(m.gamma[m.faces == face]),
+                       f"the fraction of those above 90 deg"))
+
+
+OBSERVABLES: tuple[Observable, ...] = (
+    Observable("drift_speed", "m/s", "samples", lambda m: m.drift.mean,
+               "mean v_y after the warm-up (negative: towards -y, the drift)"),
+    Observable("drift_stderr", "m/s", "samples", lambda m: m.drift.stderr,
+               "its standard error (10 time blocks)"),
+    Observable("wall_collisions", "", "wall events", lambda m: len(m.gamma),
+               "number of side-wall collisions after the warm-up"),
+    Observable("gamma_over_90", "", "wall events", lambda m: _share_over_90(m.gamma),
+               "fraction of their post-collision angles above 90 deg"),
+    Observable("gamma_histogram", "", "wall events",
+               lambda m: np.histogram(m.gamma, GAMMA_BINS)[0].tolist(),
+               "their counts in GAMMA_BINS (10 deg wide, 0 to 180 deg), a JSON list"),
+    *(o for face in FACES for o in _by_face(face)),
+    Observable("contact_count", "", "pair events", lambda m: m.contacts.n,
+               "number of finished sphere-sphere contacts after the warm-up"),
+    Observable("contact_duration", "s", "pair events", lambda m: m.contacts.mean,
+               "their mean duration"),
+    Observable("contact_duration_stderr", "s", "pair events", lambda m: m.contacts.stderr,
+               "its standard error"),
+)
+
+
+def measure(sim: Simulator, since: float) -> Measured:
+    """What ``sim``, a finished run, measured after ``since`` [s]."""
+    gamma, faces = sim.post_collision_angles(since=since, by_face=True)
+    return Measured(drift=sim.drift_velocity(since=since), gamma=gamma, faces=faces,
+                    contacts=sim.mean_contact_duration(since=since))
+
+
+def observe(sim: Simulator, since: float) -> dict[str, Any]:
+    """Every observable of :data:`OBSERVABLES` of a finished run, after ``since`` [s]."""
+    m = measure(sim, since)
+    return {o.name: o.value(m) for o in OBSERVABLES}

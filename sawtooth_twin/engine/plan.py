@@ -25,8 +25,11 @@ class Plan:
     observe: bool
     flush: bool = True
 
+    BLOCKS = ("pairs", "walls", "base", "drive", "periodic")
+
     @classmethod
     def of(cls, scene: Scene, *, observe: bool = True, flush: bool = True) -> "Plan":
+        """The plan of ``scene``: every block it has, recording events with ``observe``."""
         return cls(method=scene.integrator.method,
                    pairs=scene.particle_contacts is not None and scene.particles.count > 1,
                    walls=scene.channel is not None,
@@ -34,3 +37,16 @@ class Plan:
                    drive=scene.drive is not None,
                    periodic=scene.channel is not None,
                    observe=observe, flush=flush)
+
+    def variant(self, other: "Plan") -> "Plan":
+        """``other``, checked to be this plan with blocks left out (a kernel variant: the same
+        scene run without a term); observe and flush are free. ValueError if it adds a block
+        or names another integrator (whose stacks have another depth)."""
+        if other.method != self.method:
+            raise ValueError(f"the plan's method {other.method!r} is not the scene's "
+                             f"integrator {self.method!r}")
+        added = [b for b in self.BLOCKS if getattr(other, b) and not getattr(self, b)]
+        if added:
+            raise ValueError(f"the plan adds {', '.join(added)}, which the scene lacks; a "
+                             "variant may only leave blocks out")
+        return other

@@ -12,6 +12,7 @@ from .integrators import INTEGRATORS
 from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
 from .kernels import step as step_kernel
 from .kernels.base import slave_rolling_spins
+from .kernels.layout import NO_DRIVE, DriveTerms, EventBuffers, Params, WorkArrays
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION, NeighbourList
 from .observables import (Estimate, contact_durations, drift_velocity, mean_estimate,
@@ -30,7 +31,8 @@ _NO_WALLS = WallArrays(*([np.zeros((0, 2))] * 3), np.zeros(0), *([np.zeros((0, 2
 
 
 def compiled_kernel(plan: Plan) -> Callable:
-    """The step kernel of ``plan``, compiled once per process (and cached on disk by numba)."""
+    """The step kernel of ``plan``, compiled once per process (and cached on disk by numba;
+    ``kernels.step.make_step_kernel(plan, cache=False)`` builds one afresh)."""
     if plan not in _KERNELS:
         _KERNELS[plan] = step_kernel.make_step_kernel(plan)
     return _KERNELS[plan]
@@ -62,17 +64,39 @@ class Simulator:
     periodic channel, ``unwrapped_positions`` (n, 2) [m], ``velocities`` (n, 2) [m/s], ``spins``
     (n, 2) [rad/s] (w_x, w_y). ``time`` [s]. ``tracers``: (n,) bool.
 
-    ``observe``: record contact events (durations, post-collision angles);
-    ``flush_subnormals``: run the kernel with subnormal numbers flushed to zero
-    (``kernels/fpenv.py``; off only to measure what that saves); ``sample_interval`` [s]
-    between the drift samples.
+    Options (keyword only):
+
+    - ``check``: refuse a scene whose dt cannot resolve its stiffest contact
+      (``limits.check_scene``, also on :meth:`set_drive`); False runs it anyway, for studies
+      of what happens past the limit (the run-time guards against NaN, deep overlap and
+      runaway speed stay on).
+    - ``observe``: record contact events (durations, post-collision angles);
+      ``flush_subnormals``: run the kernel with subnormal numbers flushed to zero
+      (``kernels/fpenv.py``; off only to measure what that saves).
+    - ``plan``: the kernel's compile-time shape, by default ``Plan.of(scene, observe=...,
+      flush=...)``. A plan may leave out blocks the scene has (a benchmark's variant: the same
+      scene with one term compiled out), never add one, and names the scene's integrator.
+    - ``kernel``: the compiled step kernel to run, by default :func:`compiled_kernel` of the
+      plan (shared in the process, cached on disk); e.g. ``make_step_kernel(plan, cache=False)``
+      for one whose machine code can be inspected.
+    - ``sample_interval`` [s] between the drift samples.
+    - ``list_capacity``: the room of the pair and wall lists at start [entries] (default: from
+      the sphere count, ``neighbours.INITIAL_*``); ``min_pair_events``: the least rows of the
+      pair-event buffer (it also follows the list). Both grow as needed; small values only
+      exercise the growth.
     """
 
-    def __init__(self, scene: Scene, *, observe: bool = True, flush_subnormals: bool = True,
-                 sample_interval: float = 0.01) -> None:
-        limits.check_scene(scene)
+    def __init__(self, scene: Scene, *, check: bool = True, observe: bool = True,
+                 flush_subnormals: bool = True, plan: Plan | None = None,
+                 kernel: Callable | None = None, sample_interval: float = 0.01,
+                 list_capacity: int | None = None,
+                 min_pair_events: int = MIN_PAIR_EVENTS) -> None:
+        self.check = check
+        if check:
+            limits.check_scene(scene)
         self.scene = scene
-        self.plan = Plan.of(scene, observe=observe, flush=flush_subnormals)
+        self.plan = (Plan.of(scene, observe=observe, flush=flush_subnormals) if plan is None
+                     else Plan.of(scene).variant(plan))
         self.geometry = (channel_geometry(scene.channel, scene.particles.radius)
                          if scene.channel is not None else None)
         p = scene.particles
@@ -110,20 +134,22 @@ class Simulator:
         self.state.anchor[:, 0] = pos[:, 1] / p.radius
         self.state.anchor[:, 1] = -pos[:, 0] / p.radius
         self._mean_y0 = float(np.mean(pos[:, 1]))
-        self.neighbours = NeighbourList.empty(n)
-        self._scratch = np.zeros((4, n, 2))  # kernel work arrays
-        self._touched = np.zeros(n, np.bool_)  # the wall loop's, all False between steps
+        self.neighbours = NeighbourList.empty(n, list_capacity, list_capacity)
+        self._work = WorkArrays(scratch=np.zeros((4, n, 2)),  # kernel work arrays
+                                touched=np.zeros(n, np.bool_))  # all False between steps
+        self._min_pair_events = min_pair_events
         self._pair_events = np.zeros((0, 4))  # sized to the pair list in _fit_event_buffers
         self._wall_events = np.zeros((max(1 << 14, 4 * n), 7))
         self._n_pair = np.zeros(1, np.int64)
         self._n_wall = np.zeros(1, np.int64)
         self._pair_log: list[np.ndarray] = []
         self._wall_log: list[np.ndarray] = []
-        self._drive = np.zeros(4)  # amplitude [m], omega [rad/s], phase_ref [rad], step_ref
+        self._drive = NO_DRIVE
         if scene.drive is not None:
-            self._drive[:2] = scene.drive.amplitude, 2 * math.pi * scene.drive.frequency
+            self._drive = DriveTerms(float(scene.drive.amplitude),
+                                     2 * math.pi * scene.drive.frequency, 0.0, 0.0)
         self._params = self._make_params(scene)
-        self._kernel = compiled_kernel(self.plan)
+        self._kernel = compiled_kernel(self.plan) if kernel is None else kernel
         self.sample_steps = max(1, round(sample_interval / dt))
         self._sample_buffer = np.zeros((SAMPLE_BUFFER, 3))
         self._n_samples = np.zeros(1, np.int64)
@@ -134,12 +160,12 @@ class Simulator:
                                  self._sample_buffer, self._n_samples)
 
     # ------------------------------------------------------------------ set-up helpers
-    def _make_params(self, scene: Scene) -> step_kernel.Params:
+    def _make_params(self, scene: Scene) -> Params:
         p = scene.particles
         pc, wc, base = scene.particle_contacts, scene.wall_contacts, scene.base
         geom = self.geometry
         skin = SKIN_FRACTION * p.diameter
-        return step_kernel.Params(
+        return Params(
             dt=self.dt, inv_dt=1.0 / self.dt, half_dt2=0.5 * self.dt ** 2,
             period=geom.period if geom else 0.0, radius=p.radius, diameter=p.diameter,
             inv_d=1.0 / p.diameter, inv_m=1.0 / p.mass, mass=p.mass,
@@ -201,15 +227,19 @@ class Simulator:
         return self._spin_level(0)
 
     @property
-    def kernel_params(self) -> step_kernel.Params:
+    def kernel_params(self) -> Params:
         """The scalars the step kernel runs with (for benchmarks timing its stages)."""
         return self._params
 
     @property
+    def drive_terms(self) -> DriveTerms:
+        """The kernel's drive: amplitude [m], omega [rad/s], phase [rad] at step ``step``."""
+        return self._drive
+
+    @property
     def drive_array(self) -> np.ndarray:
-        """(4,) the kernel's drive: amplitude [m], omega [rad/s], phase at step_ref [rad],
-        step_ref (a copy)."""
-        return self._drive.copy()
+        """(4,) :attr:`drive_terms` as an array (amplitude, omega, phase, step; a copy)."""
+        return np.array(self._drive, dtype=np.float64)
 
     @property
     def drive(self) -> Drive | None:
@@ -219,13 +249,15 @@ class Simulator:
     def drive_phase(self, step: int | None = None) -> float:
         """Drive phase [rad] at ``step`` (default: now); X(t) = -A cos(phase)."""
         step = self.step_count if step is None else step
-        return float(self._drive[2] + self._drive[1] * self.dt * (step - self._drive[3]))
+        d = self._drive
+        return float(d.phase + d.omega * self.dt * (step - d.step))
 
     def set_drive(self, amplitude: float, frequency: float) -> None:
         """Change the drive from the next step on, keeping its phase continuous.
 
         amplitude [m] >= 0, frequency [Hz] >= 0, finite; refused (SceneError, or
-        SimulationUnstable if dt could not resolve the faster impacts) without changing anything.
+        SimulationUnstable if dt could not resolve the faster impacts and ``check`` is on)
+        without changing anything.
         """
         if self.scene.drive is None:
             raise SceneError("this scene has no drive block, so its kernel has no drive term; "
@@ -236,11 +268,24 @@ class Simulator:
                 raise SceneError(f"drive.{name} = {value!r} is outside the allowed range [0, inf)")
         scene = self.scene.with_changes(
             drive=Drive(amplitude=float(amplitude), frequency=float(frequency)))
-        limits.check_scene(scene)
+        if self.check:
+            limits.check_scene(scene)
         phase = math.fmod(self.drive_phase(), 2 * math.pi)
-        self._drive[:] = amplitude, 2 * math.pi * frequency, phase, self.step_count
+        self._drive = DriveTerms(float(amplitude), 2 * math.pi * frequency, phase,
+                                 float(self.step_count))
         self.scene = scene  # the runaway guard scales with the drive
         self._params = self._make_params(scene)
+
+    def set_state(self, state: State) -> None:
+        """Continue from ``state`` (e.g. another Simulator's of the same scene): its arrays are
+        copied in, the neighbour lists rebuilt and the accelerations evaluated again by this
+        simulator's kernel, so a kernel variant (``plan=``) runs on exactly that state. The
+        samples and events recorded so far stay this simulator's own."""
+        self.state.restore(state)
+        self.neighbours = NeighbourList.empty(self.scene.particles.count,
+                                              self.neighbours.pair_capacity,
+                                              self.neighbours.wall_i.shape[0])
+        self._advance(0)
 
     # ------------------------------------------------------------------ running
     def run(self, seconds: float, *, progress: Callable[[int], None] | None = None) -> None:
@@ -270,7 +315,7 @@ class Simulator:
         need = 4 * self.neighbours.pair_capacity
         if self._pair_events.shape[0] < need:
             assert self._n_pair[0] == 0, "pair events must be drained before resizing"
-            self._pair_events = np.zeros((max(MIN_PAIR_EVENTS, need), 4))
+            self._pair_events = np.zeros((max(self._min_pair_events, need), 4))
 
     def _advance(self, nsteps: int) -> None:
         self._drain_events()
@@ -316,15 +361,12 @@ class Simulator:
                 f"{limit:.{digits}g} m/s")
 
     def _call(self, nsteps: int):
-        s, nl = self.state, self.neighbours
         walls = self.geometry.walls.arrays if self.geometry is not None else _NO_WALLS
-        return self._kernel(
-            nsteps, int(s.step[0]), s.trans, s.rot, s.anchor, s.image, s.rolling, s.slip_u,
-            self._scratch, self._touched, nl.pair_start, nl.pair_i, nl.pair_j, nl.pair_since,
-            nl.spare_start, nl.spare_j, nl.spare_since, nl.wall_start, nl.wall_i, nl.wall_item,
-            nl.ref_positions, nl.stale, nl.builds, walls, s.wall_since, s.wall_last,
-            self._pair_events, self._n_pair, self._wall_events, self._n_wall,
-            self._sample_buffer, self._n_samples, self.sample_steps, self._params, self._drive)
+        buffers = EventBuffers(self._pair_events, self._n_pair, self._wall_events,
+                               self._n_wall, self._sample_buffer, self._n_samples)
+        return self._kernel(nsteps, int(self.state.step[0]), self.state.kernel_arrays(),
+                            self.neighbours.kernel_arrays(), walls, buffers, self._work,
+                            self.sample_steps, self._params, self._drive)
 
     def _drain_events(self) -> None:
         for buf, count, log in ((self._pair_events, self._n_pair, self._pair_log),

@@ -5,6 +5,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from .kernels.layout import StateArrays
+
 
 def subnormal_count(a: np.ndarray) -> int:
     """Number of subnormal entries of a float array."""
@@ -45,6 +47,11 @@ class State:
         about a hundred times more on some CPUs."""
         return {f.name: subnormal_count(getattr(self, f.name)) for f in fields(self)
                 if getattr(self, f.name).dtype.kind == "f"}
+
+    def kernel_arrays(self) -> StateArrays:
+        """The arrays the step kernel advances (views, not copies; ``step`` is passed apart)."""
+        return StateArrays(self.trans, self.rot, self.anchor, self.image, self.rolling,
+                           self.slip_u, self.wall_since, self.wall_last)
 
     def copy(self) -> "State":
         return State(**{f.name: getattr(self, f.name).copy() for f in fields(self)})

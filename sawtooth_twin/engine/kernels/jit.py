@@ -41,9 +41,12 @@ if not os.environ.get("NUMBA_CACHE_DIR"):
     numba.core.config.CACHE_DIR = _cache_dir()
 
 
-def kernel(fn: Callable) -> Callable:
-    """Compile ``fn`` with the project's flags (use for every numba function)."""
-    return numba.njit(**JIT_OPTIONS)(fn)
+def kernel(fn: Callable | None = None, *, cache: bool = True) -> Callable:
+    """Compile ``fn`` with the project's flags (use for every numba function); as
+    ``kernel(cache=False)``, a decorator that compiles without the disk cache."""
+    if fn is None:
+        return lambda f: numba.njit(**{**JIT_OPTIONS, "cache": cache})(f)
+    return numba.njit(**{**JIT_OPTIONS, "cache": cache})(fn)
 
 
 def inline_kernel(fn: Callable) -> Callable:

@@ -5,7 +5,6 @@ One call advances up to ``nsteps`` steps with no Python in between and no alloca
 neighbour-list rebuild. It stops early with a status the Python wrapper acts on.
 """
 import math
-from collections import namedtuple
 
 from .jit import inline_kernel, kernel
 from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
@@ -18,32 +17,21 @@ from .walls import build_wall_items, wall_item_forces
 # EVENTS_FULL: an event or sample buffer is full (drain it and call again)
 DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
 
-Params = namedtuple("Params", [
-    "dt", "inv_dt", "half_dt2", "period", "radius", "diameter", "inv_d", "inv_m", "mass",
-    "r_over_inertia", "k_n", "gamma_m", "k_w", "gamma_mw", "mu_s_mg", "mu_d_mg",
-    "max_overlap", "vmax_dt2", "cutoff", "half_skin2", "inv_bin", "wall_reach",
-    "slip_hold",
-])
-Params.__doc__ = """Scalars of a scene for the kernel, SI units; gamma_m = gamma_n m_eff [kg/s],
-r_over_inertia = R / I [1/(kg m)], mu_*_mg = mu m g [N], vmax_dt2 = (v_max dt)^2 [m^2],
-half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m], wall_reach = R + skin [m],
-slip_hold: slip [m/s] below which the sliding friction keeps its direction (base.kondic_friction)."""
-
-
 @inline_kernel
 def accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive):
     """Add the drive and the base friction to the contact forces in scratch's force (n, 2)
     [N] and turn them into translational accelerations [m/s^2], in place; the friction's
     angular accelerations [rad/s^2] go to alpha (n, 2). A sphere that starts to slide gets its
-    spin stack written from its translation. Arguments as in :func:`evaluate`."""
+    spin stack written from its translation. drive: ``layout.DriveTerms``; the other arguments
+    as in :func:`evaluate`."""
     tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last = spheres
     x_ev, v_ev, w_ev, force, alpha = scratch
     period = prm.period if PERIODIC else 0.0
     drive_fx = 0.0
     if DRIVE:
-        omega = drive[1]
-        drive_fx = -prm.mass * drive[0] * omega * omega * math.cos(
-            drive[2] + omega * prm.dt * (step - drive[3]))
+        omega = drive.omega
+        drive_fx = -prm.mass * drive.amplitude * omega * omega * math.cos(
+            drive.phase + omega * prm.dt * (step - drive.step))
     for i in range(x_ev.shape[0]):
         fox = force[i, 0]
         if DRIVE:
@@ -213,8 +201,9 @@ def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs, walls, w
     return True
 
 
-def make_step_kernel(plan):
-    """Compile (or load from numba's cache) the step kernel of ``plan``."""
+def make_step_kernel(plan, *, cache=True):
+    """Compile (or load from numba's disk cache) the step kernel of ``plan``. ``cache=False``
+    compiles afresh, keeping the machine code to inspect (a cached kernel keeps none)."""
     GEAR = plan.method == "gear5"
     PAIRS = plan.pairs
     WALLS = plan.walls
@@ -224,26 +213,25 @@ def make_step_kernel(plan):
     OBSERVE = plan.observe
     LISTS = PAIRS or WALLS  # neighbour structures with the skin rebuild rule
 
-    @kernel
-    def run_steps(nsteps, step0, tr, rot, anchor, image, rolling, slip_u, scratch, touched,
-                  pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since,
-                  wall_start, wall_i, wall_item, ref_pos, stale, builds, walls, wall_since,
-                  wall_last, pair_events, n_pair_events, wall_events, n_wall_events, samples,
-                  n_samples, sample_every, prm, drive):
+    @kernel(cache=cache)
+    def run_steps(nsteps, step0, state, neighbours, walls, buffers, workspace, sample_every, prm,
+                  drive):
         """Advance from step ``step0``. Returns (status, steps done, particle, value).
         After every step that is a multiple of ``sample_every`` a sample is written (see
         :func:`write_sample`).
         ``nsteps = 0`` only sets the accelerations r_2 from the forces of the current state,
         as an integrator needs before its first step.
 
-        scratch: (4, n, 2) work arrays: evaluated velocities, spins, forces (then
-        accelerations), angular accelerations. touched: (n,) bool work array, all False
-        between calls. anchor: (n, 2) [rad], see ``base.slave_spin``. wall_since, wall_last:
-        see ``walls.wall_item_forces``. pair_* , spare_*,
-        wall_start, wall_i, wall_item, ref_pos, stale, builds: the arrays of
-        ``neighbours.NeighbourList``. pair_events must have room for pair_j.shape[0] events (one per listed pair and step),
-        wall_events for n, or the call returns EVENTS_FULL at once.
+        state, neighbours, buffers, workspace, prm, drive: the named tuples of ``layout.py``
+        (StateArrays, ListArrays, EventBuffers, WorkArrays, Params, DriveTerms); walls:
+        ``walls.WallArrays``. The event buffers need room for a step's events, or the call
+        returns EVENTS_FULL at once.
         """
+        tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last = state
+        (pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since, wall_start,
+         wall_i, wall_item, ref_pos, stale, builds) = neighbours
+        pair_events, n_pair_events, wall_events, n_wall_events, samples, n_samples = buffers
+        scratch, touched = workspace
         n = tr.shape[1]
         m = 2 * n
         period = prm.period if PERIODIC else 0.0
@@ -324,7 +312,7 @@ def make_step_kernel(plan):
     if not (plan.flush and FLUSH):
         return run_steps
 
-    @kernel
+    @kernel(cache=cache)
     def run_steps_flushed(*args):
         """:func:`run_steps` with subnormal numbers flushed to zero (``fpenv``)."""
         csr = read_mxcsr()

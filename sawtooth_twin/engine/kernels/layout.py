@@ -1,0 +1,46 @@
+"""The step kernel's arguments: named tuples of scalars and arrays, their fields in one order
+fixed here (numba compiles them like positional arguments: a tuple of arrays costs nothing per
+step). ``Params`` are a scene's scalars; the others are views of the engine's arrays, built by
+``State.kernel_arrays``, ``NeighbourList.kernel_arrays`` and the Simulator's buffers."""
+from collections import namedtuple
+
+Params = namedtuple("Params", [
+    "dt", "inv_dt", "half_dt2", "period", "radius", "diameter", "inv_d", "inv_m", "mass",
+    "r_over_inertia", "k_n", "gamma_m", "k_w", "gamma_mw", "mu_s_mg", "mu_d_mg",
+    "max_overlap", "vmax_dt2", "cutoff", "half_skin2", "inv_bin", "wall_reach",
+    "slip_hold",
+])
+Params.__doc__ = """Scalars of a scene for the kernel, SI units; gamma_m = gamma_n m_eff [kg/s],
+r_over_inertia = R / I [1/(kg m)], mu_*_mg = mu m g [N], vmax_dt2 = (v_max dt)^2 [m^2],
+half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m], wall_reach = R + skin [m],
+slip_hold: slip [m/s] below which the sliding friction keeps its direction (base.kondic_friction)."""
+
+StateArrays = namedtuple("StateArrays", [
+    "trans", "rot", "anchor", "image", "rolling", "slip_u", "wall_since", "wall_last"])
+StateArrays.__doc__ = """The dynamic state (see ``engine/state.py``): trans, rot (K, n, 2) stacks
+of scaled derivatives, anchor (n, 2), image (n,) int64, rolling (n,) bool, slip_u (n, 2),
+wall_since (n,) int64, wall_last (n, 4)."""
+
+ListArrays = namedtuple("ListArrays", [
+    "pair_start", "pair_i", "pair_j", "pair_since", "spare_start", "spare_j", "spare_since",
+    "wall_start", "wall_i", "wall_item", "ref_positions", "stale", "builds"])
+ListArrays.__doc__ = """The neighbour lists (see ``engine/neighbours.py``): the flat pair list
+with its contact start steps and the spare buffers of a rebuild, the flat wall-item list, the
+positions at the last build [m], and the flags stale (1,) bool and builds (1,) int64."""
+
+EventBuffers = namedtuple("EventBuffers", [
+    "pair_events", "n_pair", "wall_events", "n_wall", "samples", "n_samples"])
+EventBuffers.__doc__ = """What the kernel records between two drains: finished pair contacts
+(cap, 4) and side-wall contacts (cap, 7) with their counts (1,) int64, and the samples (cap, 3)
+(time [s], mean unwrapped y [m], translational kinetic energy [J]) with theirs. The pair buffer
+must have room for one event per listed pair and step, the wall buffer for one per sphere, or a
+call returns EVENTS_FULL at once."""
+
+WorkArrays = namedtuple("WorkArrays", ["scratch", "touched"])
+WorkArrays.__doc__ = """Work arrays: scratch (4, n, 2) evaluated velocities, spins, forces (then
+accelerations), angular accelerations; touched (n,) bool, all False between calls."""
+
+DriveTerms = namedtuple("DriveTerms", ["amplitude", "omega", "phase", "step"])
+DriveTerms.__doc__ = """The drive X(t) = -amplitude cos(phase + omega dt (k - step)) at step k:
+amplitude [m], omega = 2 pi f [rad/s], phase [rad] at step ``step`` (floats)."""
+NO_DRIVE = DriveTerms(0.0, 0.0, 0.0, 0.0)
