@@ -7,6 +7,8 @@ marker has the identity pose, so its points are in ``frame_id`` directly, and li
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from geometry_msgs.msg import Point
 from scipy.spatial.transform import Rotation
@@ -78,14 +80,29 @@ def _xy_in_frame(marker: Marker) -> np.ndarray:
     return pts[:, :2] + np.array([t.x, t.y])
 
 
-def marker_polylines(msg: MarkerArray) -> dict[str, list[np.ndarray]]:
-    """Namespace -> polylines (x, y) [m] of the ADD markers of ``msg``, in message order.
+@dataclass(frozen=True)
+class MarkerLines:
+    """The lines of one ADD marker: its namespace ``ns`` and ``id``, ``polylines`` (x, y) [m] in
+    the header frame (a LINE_STRIP gives one (k, 2) array, a LINE_LIST one (2, 2) array per
+    segment), ``rgba`` its colour (4 numbers in [0, 1]) and ``width`` [m] its line width
+    (scale.x)."""
 
-    A LINE_STRIP gives one (k, 2) array; a LINE_LIST gives each of its segments as a (2, 2)
-    array. Markers whose action is not ADD are skipped; other marker types raise ValueError.
-    Each marker's pose is applied (a zero quaternion counts as the identity, as RViz does).
+    ns: str
+    id: int
+    polylines: list
+    rgba: tuple
+    width: float
+
+
+def marker_lines(msg: MarkerArray) -> list[MarkerLines]:
+    """The ADD markers of ``msg`` as lines, in message order (any MarkerArray-like object,
+    e.g. one decoded from a recording).
+
+    Markers whose action is not ADD are skipped; other marker types than LINE_STRIP and
+    LINE_LIST raise ValueError. Each marker's pose is applied (a zero quaternion counts as the
+    identity, as RViz does).
     """
-    out: dict[str, list[np.ndarray]] = {}
+    out: list[MarkerLines] = []
     for m in msg.markers:
         if m.action != Marker.ADD:
             continue
@@ -93,12 +110,23 @@ def marker_polylines(msg: MarkerArray) -> dict[str, list[np.ndarray]]:
             raise ValueError(f"marker {m.ns!r}/{m.id} has type {m.type}; only LINE_STRIP "
                              f"({Marker.LINE_STRIP}) and LINE_LIST ({Marker.LINE_LIST}) are read")
         xy = _xy_in_frame(m)
-        lines = out.setdefault(m.ns, [])
         if m.type == Marker.LINE_STRIP:
-            lines.append(xy)
+            lines = [xy]
         else:
             if len(xy) % 2:
                 raise ValueError(f"LINE_LIST marker {m.ns!r}/{m.id} has an odd number of "
                                  f"points ({len(xy)})")
-            lines.extend(xy.reshape(-1, 2, 2))
+            lines = list(xy.reshape(-1, 2, 2))
+        c = m.color
+        out.append(MarkerLines(ns=m.ns, id=m.id, polylines=lines,
+                               rgba=(c.r, c.g, c.b, c.a), width=float(m.scale.x)))
+    return out
+
+
+def marker_polylines(msg: MarkerArray) -> dict[str, list[np.ndarray]]:
+    """Namespace -> polylines (x, y) [m] of the ADD markers of ``msg``, in message order (see
+    :func:`marker_lines`)."""
+    out: dict[str, list[np.ndarray]] = {}
+    for m in marker_lines(msg):
+        out.setdefault(m.ns, []).extend(m.polylines)
     return out

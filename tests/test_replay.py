@@ -18,9 +18,10 @@ import pytest
 from mcap.reader import make_reader
 from mcap_ros2.writer import Writer
 
-import sawtooth_twin.viz.replay as replay_module
+import msg_adapters as ma
 from sawtooth_twin.cli import main
-from sawtooth_twin.viz.replay import ARROW_SECONDS, ReplayError, decode_cloud, replay
+from sawtooth_twin.viz.replay import ReplayError, replay
+from sawtooth_twin.viz.sink import ARROW_SECONDS
 
 from conftest import ROOT
 
@@ -163,9 +164,9 @@ def run(tmp_path_factory):
     """One recording replayed once with velocities: (mcap path, summary, rrd contents)."""
     d = tmp_path_factory.mktemp("replay")
     write_mcap(d / "run.mcap")
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(replay_module, "FLUSH_FRAMES", 3)      # 4 frames: two columnar sends
-        summary = replay(d / "run.mcap", rrd=d / "run.rrd", velocities=True, progress=False)
+    # 4 frames, 3 per send: two columnar sends
+    summary = replay(d / "run.mcap", rrd=d / "run.rrd", velocities=True, progress=False,
+                     flush_frames=3)
     return d / "run.mcap", summary, read_rrd(d / "run.rrd")
 
 
@@ -299,8 +300,10 @@ def test_bad_input_exits_2_with_a_clear_message(tmp_path, capsys, case, message)
     assert message in err and "Traceback" not in err
 
 
-def test_decode_cloud_big_endian_rows_with_padding():
-    """Two rows of 3 points, big-endian float64/int16 fields, row padding of 5 bytes."""
+def test_a_recorded_cloud_decodes_big_endian_rows_with_padding():
+    """The replay decodes clouds with msg_adapters.cloud_arrays, also as a recording gives
+    them (plain objects, bytes): two rows of 3 points, big-endian float64/int16 fields, row
+    padding of 5 bytes."""
     class Obj:
         def __init__(self, **kw):
             self.__dict__.update(kw)
@@ -313,13 +316,13 @@ def test_decode_cloud_big_endian_rows_with_padding():
                       Obj(name="y", offset=12, datatype=8, count=1)],
               width=3, height=2, point_step=step, row_step=row_step, is_bigendian=True,
               data=b"".join(rows))
-    cols = decode_cloud(msg)
+    cols = ma.cloud_arrays(msg)
     np.testing.assert_array_equal(cols["x"], [p[0] for p in pts])
     np.testing.assert_array_equal(cols["y"], [p[1] for p in pts])
     np.testing.assert_array_equal(cols["k"], [p[2] for p in pts])
     msg.data = msg.data[:-1]
-    with pytest.raises(ReplayError, match="does not fit"):
-        decode_cloud(msg)
+    with pytest.raises(ValueError, match="height 2 x row_step 65 needs 130"):
+        ma.cloud_arrays(msg)
 
 
 def test_simulate_does_not_import_rerun():

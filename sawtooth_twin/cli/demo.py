@@ -33,18 +33,22 @@ def _ros_env() -> dict[str, str]:
 def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, str, float]]]:
     """From a recording: drift_speed times [s] and values [m/s], and the commands received
     (time [s], name, value)."""
-    from ..recording.reader import Recording  # mcap loads only for the demo
+    # mcap and the ROS interface load only for the demo
+    from ..recording.reader import Recording
+    from ..ros.interface import DRIVE_TOPICS, TOPICS
+
+    drift = "/" + TOPICS["drift"].name
+    drive = {"/" + TOPICS[name].name: name for name in DRIVE_TOPICS}
     times, values, commands = [], [], []
     with Recording(mcap) as rec:
-        wanted = [t for t in rec.index.topics()
-                  if t.endswith(("/drift_speed", "/shaker/amplitude", "/shaker/frequency"))]
+        wanted = [t for t in rec.index.topics() if t.endswith((drift, *drive))]
         for _, channel, message, msg in rec.messages(wanted):
-            if channel.topic.endswith("/drift_speed"):
+            if channel.topic.endswith(drift):
                 times.append(message.log_time * 1e-9)
                 values.append(msg.data)
-            elif channel.topic.endswith(("/shaker/amplitude", "/shaker/frequency")):
-                commands.append((message.log_time * 1e-9, channel.topic.rsplit("/", 1)[-1],
-                                 msg.data))
+            else:
+                name = next(n for suffix, n in drive.items() if channel.topic.endswith(suffix))
+                commands.append((message.log_time * 1e-9, name, msg.data))
     return np.array(times), np.array(values), commands
 
 

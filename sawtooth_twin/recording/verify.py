@@ -16,11 +16,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .reader import Recording, RecordingError
 from ..engine.scene import Scene
-from ..ros.twin import CommandRejected, Twin, with_drive
+from ..ros.commands import CommandRejected
+from ..ros.interface import DRIVE_TOPICS, TOPICS
+from ..ros.twin import Twin, with_drive
+from .reader import Recording, RecordingError
 
-DRIVE_TOPICS = ("/shaker/amplitude", "/shaker/frequency")
+POSES = TOPICS["poses"].type_name
+# the command a recorded drive topic carries, by the end of its name (any namespace)
+COMMANDS = {"/" + TOPICS[name].name: name for name in DRIVE_TOPICS}
 
 
 @dataclass(frozen=True)
@@ -39,8 +43,7 @@ def reproduce(path: str | Path) -> Comparison:
     """Drive the engine with the recorded commands and compare every recorded PoseArray.
     RecordingError (one line) when the file cannot be read or holds no twin recording."""
     with Recording(path) as rec:
-        poses = [t for t, schema in rec.index.topics().items()
-                 if schema == "geometry_msgs/msg/PoseArray"]
+        poses = [t for t, schema in rec.index.topics().items() if schema == POSES]
         if rec.index.counts is not None and rec.index.message_count(poses) == 0:
             what = (f"was cut short (no summary) after {rec.index.records} complete records, "
                     "before any complete PoseArray frame" if rec.cut_short
@@ -57,8 +60,10 @@ def reproduce(path: str | Path) -> Comparison:
         scene = with_drive(Scene.from_yaml_text(text, source=f"{rec.path} metadata"),
                            amplitude, frequency)
         twin = Twin(scene, publish_rate=rate, drift_window=1.0)
-        topics = poses + [t for t, schema in rec.index.topics().items()
-                          if schema == "std_msgs/msg/Float64" and t.endswith(DRIVE_TOPICS)]
+        commands_of = {t: name for t, schema in rec.index.topics().items()
+                       for suffix, name in COMMANDS.items()
+                       if t.endswith(suffix) and schema == TOPICS[name].type_name}
+        topics = poses + list(commands_of)
         warning = rec.cut_warning(topics, doing="comparing")
         if warning:
             print(warning, file=sys.stderr, flush=True)
@@ -72,10 +77,10 @@ def reproduce(path: str | Path) -> Comparison:
             last = message.log_time
             # a message logged at t belongs to step t / dt (a command applies from there on)
             twin.sim.run_steps(message.log_time // twin.dt_ns - twin.sim.step_count)
-            if schema.name == "std_msgs/msg/Float64":
+            if channel.topic in commands_of:
                 commands += 1
                 try:
-                    twin.command(channel.topic.rsplit("/", 1)[-1], msg.data)
+                    twin.command(commands_of[channel.topic], msg.data)
                 except CommandRejected:
                     rejected += 1
             else:

@@ -13,13 +13,12 @@ import sys
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.task import Future
-from std_msgs.msg import Float64
 
-from . import interface
-from .main import run
 from ..errors import SceneError
-from .profiles import load_profile
 from ..resources import find_profile
+from .interface import DRIVE_TOPICS, TOPICS
+from .main import run
+from .profiles import load_profile
 
 CHECK_PERIOD = 0.005  # [s on the node's clock] between looks at the schedule
 
@@ -40,8 +39,9 @@ class ShakerCommander(Node):
         self.exit_when_done = self.get_parameter("exit_when_done").value
         self.sent = 0
         self.finished = Future()
-        self.pubs = {name: self.create_publisher(Float64, f"shaker/{name}", interface.COMMAND)
-                     for name in ("amplitude", "frequency")}
+        self.pubs = {name: self.create_publisher(TOPICS[name].type, TOPICS[name].name,
+                                                 TOPICS[name].qos)
+                     for name in DRIVE_TOPICS}
         self._timer = self.create_timer(CHECK_PERIOD, self._tick)
         self.get_logger().info(f"profile {path}: {len(self.commands)} commands up to "
                                f"t = {self.commands[-1].time:g} s")
@@ -52,7 +52,7 @@ class ShakerCommander(Node):
         now = self.get_clock().now().nanoseconds * 1e-9
         while self.sent < len(self.commands) and self.commands[self.sent].time <= now:
             c = self.commands[self.sent]
-            self.pubs[c.name].publish(Float64(data=c.value))
+            self.pubs[c.name].publish(TOPICS[c.name].type(data=c.value))
             self.get_logger().info(f"t = {now:.4f} s: {c.name} {c.value:g}")
             self.sent += 1
         if self.sent == len(self.commands) and not self.finished.done():

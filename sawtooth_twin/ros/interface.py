@@ -1,11 +1,28 @@
-"""The QoS profiles of the twin's topics, chosen per topic (shared by the twin and commander).
+"""The twin's ROS interface, one table: every topic with its message type, QoS profile, frame
+and unit, and the services. The node, the commander, the recorder's readers (verify, the
+demo) and the replay all take names and types from here.
 
-Poses and clouds use ROS's sensor-data profile (best effort, keep last 5): a late frame is worth
-less than the next. Commands are reliable, so none is lost. The channel markers are reliable and
-transient local: they are published once, and a viewer that starts later still gets them.
+QoS per topic: poses and clouds use ROS's sensor-data profile (best effort, keep last 5): a
+late frame is worth less than the next. Commands are reliable, so none is lost. The channel
+markers are reliable and transient local: they are published once, and a viewer that starts
+later still gets them. Names are relative (a namespace applies) except ``/clock`` and
+``/diagnostics``, which rclpy's time source and the diagnostic aggregators expect there
+(several rigs remap ``/clock`` into their namespace). Adding a topic is one entry here plus the
+code that publishes or reads it.
 """
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseArray
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
                        qos_profile_sensor_data)
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool, Trigger
+from visualization_msgs.msg import MarkerArray
 
 STREAM = qos_profile_sensor_data
 COMMAND = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
@@ -17,3 +34,74 @@ CLOCK = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                    history=HistoryPolicy.KEEP_LAST)
 STATUS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                     history=HistoryPolicy.KEEP_LAST)
+
+FRAME_ID = "channel"  # the default frame of the poses, clouds and markers (parameter frame_id)
+
+
+def type_name(msg_type: type) -> str:
+    """``pkg/msg/Type`` of an rclpy message class (e.g. geometry_msgs.msg.PoseArray)."""
+    parts = getattr(msg_type, "__module__", "").split(".")
+    if (not isinstance(msg_type, type) or len(parts) < 3 or parts[1] != "msg"
+            or not hasattr(msg_type, "get_fields_and_field_types")):
+        raise TypeError(f"expected an rclpy message class such as geometry_msgs.msg.PoseArray, "
+                        f"got {msg_type!r}")
+    return f"{parts[0]}/msg/{msg_type.__name__}"
+
+
+@dataclass(frozen=True)
+class Topic:
+    """One topic of the twin: ``name`` (relative unless it starts with '/'), message ``type``,
+    ``qos``; ``inbound``: the twin subscribes (else it publishes); ``framed``: its header's
+    frame is the node's ``frame_id``; ``unit`` of its data, and what it carries."""
+
+    name: str
+    type: type
+    qos: QoSProfile
+    inbound: bool
+    framed: bool
+    unit: str
+    carries: str
+
+    @property
+    def type_name(self) -> str:
+        """``pkg/msg/Type``, as an MCAP schema names it."""
+        return type_name(self.type)
+
+    def under(self, namespace: str) -> str:
+        """The fully qualified name in ``namespace`` ('' or '/rig1'; absolute names stay)."""
+        return self.name if self.name.startswith("/") else f"{namespace}/{self.name}"
+
+
+TOPICS: dict[str, Topic] = {
+    "amplitude": Topic("shaker/amplitude", Float64, COMMAND, True, False, "m",
+                       "the drive's amplitude command"),
+    "frequency": Topic("shaker/frequency", Float64, COMMAND, True, False, "Hz",
+                       "the drive's frequency command"),
+    "poses": Topic("particles", PoseArray, STREAM, False, True, "m",
+                   "sphere positions, z = R, orientation = the integrated spin"),
+    "cloud": Topic("particles/cloud", PointCloud2, STREAM, False, True, "m, m/s",
+                   "x, y, z, vx, vy (float32), id (uint32), tracer (uint8)"),
+    "drift": Topic("drift_speed", Float64, STATUS, False, False, "m/s",
+                   "mean v_y over drift_window"),
+    "markers": Topic("channel/markers", MarkerArray, LATCHED, False, True, "m",
+                     "walls (line strips), cell boundaries"),
+    "clock": Topic("/clock", Clock, CLOCK, False, False, "ns", "simulated time"),
+    "diagnostics": Topic("/diagnostics", DiagnosticArray, STATUS, False, False, "",
+                         "one status named after the node"),
+}
+DRIVE_TOPICS = ("amplitude", "frequency")  # the commands, by the name of what they set
+
+
+@dataclass(frozen=True)
+class Service:
+    """One service of the twin node: ``name`` (private: ``~/``), ``type``, what it does."""
+
+    name: str
+    type: type
+    does: str
+
+
+SERVICES: dict[str, Service] = {
+    "reset": Service("~/reset", Trigger, "the scene's initial state with the current drive"),
+    "pause": Service("~/pause", SetBool, "pause (true) or resume (false) the simulation"),
+}

@@ -4,7 +4,8 @@ Subscribes ``shaker/amplitude`` [m] and ``shaker/frequency`` [Hz] (std_msgs/Floa
 publishes ``particles`` (PoseArray) and ``particles/cloud`` (PointCloud2) with sensor-data QoS,
 ``drift_speed`` (Float64 [m/s]), ``channel/markers`` (MarkerArray, transient local), ``/clock``
 and ``/diagnostics``; serves ``~/reset`` (std_srvs/Trigger) and ``~/pause`` (std_srvs/SetBool).
-Every message is stamped with the twin's simulated clock. Relative names, so a namespace works;
+Names, types and QoS are the table ``interface.TOPICS``. Every message is stamped with the
+twin's simulated clock. Relative names, so a namespace works;
 several rigs in one domain also remap ``/clock`` into their namespace (``-r /clock:=clock``,
 for every node of the rig, sim-time nodes included). Diagnostics carry the node's fully
 qualified name as status name and its namespace as hardware id; ``frame_id`` names the frame.
@@ -28,32 +29,26 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseArray
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.task import Future
-from rosgraph_msgs.msg import Clock as ClockMsg
-from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool, Trigger
-from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
 
 from .. import __version__
-from . import interface
-from .main import run
-from ..errors import SceneError, SimulationUnstable
-from .recorder import McapRecorder
-from ..resources import find_scene
 from ..engine.scene import Scene
-from .twin import (COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, Frame, Twin,
-                   checked_value, with_drive)
+from ..errors import SceneError, SimulationUnstable
+from ..resources import find_scene
+from .commands import COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, checked_value
+from .interface import FRAME_ID, SERVICES, TOPICS
+from .main import run
+from .recorder import McapRecorder
+from .twin import Frame, Twin, with_drive
 
-FRAME_ID = "channel"  # the default frame_id
 DIAGNOSTICS_PERIOD = 1.0  # [s of simulated time] between routine diagnostics
 HEARTBEAT_PERIOD = 1.0  # [s wall] diagnostics at least this often while paused or stopped
 MAX_TICK = 0.05  # [s wall] a tick stops stepping after this, so services stay responsive
@@ -149,20 +144,20 @@ class TwinNode(Node):
         self._ids = list(range(n))
         self._tracers = self.twin.sim.tracers.copy()
 
-        self.pub_poses = self.create_publisher(PoseArray, "particles", interface.STREAM)
-        self.pub_cloud = self.create_publisher(PointCloud2, "particles/cloud",
-                                               interface.STREAM)
-        self.pub_drift = self.create_publisher(Float64, "drift_speed", interface.STATUS)
-        self.pub_markers = self.create_publisher(MarkerArray, "channel/markers", interface.LATCHED)
-        # Absolute, as sim-time nodes expect; several rigs remap it (-r /clock:=clock).
-        self.pub_clock = self.create_publisher(ClockMsg, "/clock", interface.CLOCK)
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", interface.STATUS)
-        self.sub_amplitude = self.create_subscription(
-            Float64, "shaker/amplitude", lambda m: self._on_command("amplitude", m), interface.COMMAND)
-        self.sub_frequency = self.create_subscription(
-            Float64, "shaker/frequency", lambda m: self._on_command("frequency", m), interface.COMMAND)
-        self.srv_reset = self.create_service(Trigger, "~/reset", self._on_reset)
-        self.srv_pause = self.create_service(SetBool, "~/pause", self._on_pause)
+        pub = {key: self.create_publisher(t.type, t.name, t.qos)
+               for key, t in TOPICS.items() if not t.inbound}
+        self.pub_poses, self.pub_cloud, self.pub_drift = pub["poses"], pub["cloud"], pub["drift"]
+        self.pub_markers, self.pub_clock, self.pub_diag = (pub["markers"], pub["clock"],
+                                                           pub["diagnostics"])
+        self.sub_amplitude, self.sub_frequency = (
+            self.create_subscription(TOPICS[name].type, TOPICS[name].name,
+                                     lambda m, name=name: self._on_command(name, m),
+                                     TOPICS[name].qos)
+            for name in ("amplitude", "frequency"))
+        self.srv_reset = self.create_service(SERVICES["reset"].type, SERVICES["reset"].name,
+                                             self._on_reset)
+        self.srv_pause = self.create_service(SERVICES["pause"].type, SERVICES["pause"].name,
+                                             self._on_pause)
         self.add_pre_set_parameters_callback(self._before_parameters)
         self.add_on_set_parameters_callback(self._on_parameters)
 
@@ -221,7 +216,7 @@ class TwinNode(Node):
                     self.pub_clock, self.pub_diag):
             rec.add_topic(pub.topic_name, pub.msg_type, pub.qos_profile)
         for sub in (self.sub_amplitude, self.sub_frequency):
-            rec.add_topic(sub.topic_name, Float64, sub.qos_profile)
+            rec.add_topic(sub.topic_name, sub.msg_type, sub.qos_profile)
         return rec
 
     def _record(self, topic: str, msg, stamp_ns: int) -> None:

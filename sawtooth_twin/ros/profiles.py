@@ -32,7 +32,7 @@ from pathlib import Path
 
 from ..errors import SceneError
 from ..resources import load_yaml
-from .twin import COMMAND_RANGES, CommandRejected, checked_value
+from .commands import COMMAND_RANGES, CommandRejected, checked_value
 
 
 class ProfileError(SceneError):

@@ -43,11 +43,16 @@ from pathlib import Path
 from typing import Sequence
 
 import yaml
+from importlib.metadata import version
 from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
 from rclpy.duration import Duration
+from rclpy.exceptions import InvalidTopicNameException
 from rclpy.qos import (QoSDurabilityPolicy, QoSHistoryPolicy, QoSLivelinessPolicy, QoSProfile,
                        QoSReliabilityPolicy)
 from rclpy.serialization import serialize_message
+from rclpy.validate_full_topic_name import validate_full_topic_name
+
+from .interface import type_name
 
 PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
@@ -82,22 +87,12 @@ _PRIMITIVES = frozenset({"bool", "byte", "char", "float32", "float64", "int8", "
 
 # --- message types and their installed interface files ---------------------------------------
 
-def type_name(msg_type: type) -> str:
-    """``pkg/msg/Type`` of an rclpy message class (e.g. geometry_msgs.msg.PoseArray)."""
-    parts = getattr(msg_type, "__module__", "").split(".")
-    if (not isinstance(msg_type, type) or len(parts) < 3 or parts[1] != "msg"
-            or not hasattr(msg_type, "get_fields_and_field_types")):
-        raise TypeError(f"expected an rclpy message class such as geometry_msgs.msg.PoseArray, "
-                        f"got {msg_type!r}")
-    return f"{parts[0]}/msg/{msg_type.__name__}"
-
-
 def _share_dirs(package: str) -> list[Path]:
     """Candidate share/<package> folders: the ament index first, then this interpreter's prefix
     (the venv, where the pip-installed ROS packages put their share/ without setting
     AMENT_PREFIX_PATH)."""
     dirs = []
-    if os.environ.get("AMENT_PREFIX_PATH"):
+    if os.environ.get("AMENT_PREFIX_PATH"):  # optional: an ament install has the index
         from ament_index_python.packages import (PackageNotFoundError,
                                                  get_package_share_directory)
         try:
@@ -248,7 +243,6 @@ class _WriteThrough:
 
 def _library() -> str:
     try:
-        from importlib.metadata import version
         ours = version("sawtooth_twin")
     except Exception:  # not installed: the source tree
         ours = "dev"
@@ -339,8 +333,6 @@ class McapRecorder:
         Declaring the same topic again with the same type and QoS does nothing; with another
         type or QoS it raises ValueError.
         """
-        from rclpy.exceptions import InvalidTopicNameException
-        from rclpy.validate_full_topic_name import validate_full_topic_name
         try:
             validate_full_topic_name(topic)
         except (InvalidTopicNameException, TypeError, AttributeError) as err:

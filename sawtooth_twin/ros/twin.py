@@ -11,36 +11,14 @@ across a reset. Frames end on whole steps: frame k after a change of rate ends a
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import SceneError, SimulationUnstable
 from ..engine.scene import Drive, Scene
 from ..engine.simulator import Simulator
-
-# Limits of what a command may ask for, as in the node's parameter ranges. Within them the
-# engine's own check (can dt resolve the impacts?) has the last word.
-COMMAND_RANGES = {"amplitude": (0.0, 0.1), "frequency": (0.0, 100.0)}  # [m], [Hz]
-RATE_RANGE = (0.1, 1000.0)  # publish_rate [Hz of simulated time]
-WINDOW_RANGE = (0.01, 1000.0)  # drift_window [s]
-
-
-class CommandRejected(SceneError):
-    """A drive command or parameter value that the twin refuses (the drive stays as it was)."""
-
-
-def checked_value(name: str, value: object, lo: float, hi: float) -> float:
-    """``value`` as a float if it is a finite number in [lo, hi]; else CommandRejected naming
-    ``name`` and the allowed range."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise CommandRejected(f"{name} = {value!r} is not a number; allowed: [{lo:g}, {hi:g}]")
-    v = float(value)
-    if not math.isfinite(v) or not lo <= v <= hi:
-        raise CommandRejected(f"{name} = {v!r} is outside the allowed range [{lo:g}, {hi:g}]")
-    return v
-
+from ..errors import SceneError, SimulationUnstable
+from .commands import COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, checked_value
 
 @dataclass(frozen=True)
 class Frame:

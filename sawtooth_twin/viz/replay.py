@@ -13,11 +13,9 @@ fully qualified, possibly under a namespace ``<ns>``:
 - metadata record ``sawtooth_twin`` with string values, among them ``radius`` [m] and
   ``scene_yaml``.
 
-Rerun layout, timeline ``sim_time`` (a duration): ``channel/walls``, ``channel/cells`` (static
-LineStrips2D), ``spheres`` (Points2D, radii = sphere radius, tracers in another colour),
-``spheres/velocity`` (Arrows2D, optional), ``plots/drift_speed``, ``plots/amplitude``,
-``plots/frequency`` (Scalars), ``scene`` (static TextDocument of the scene YAML) and
-``diagnostics`` (TextLog). Units stay SI: metres and seconds.
+The topics are the interface's (``ros/interface.py``), their messages decoded by
+``msg_adapters`` (the decoders the tests check against rclpy's own serialisation) and logged by
+the rerun sink (``sink.py``, which gives the rerun layout).
 
 Reading: by the shared reader (``reader.py``): a cleanly closed file through its summary
 (indexed, messages in log-time order); a file without a valid summary and footer -- a recording
@@ -30,48 +28,28 @@ complete part holds no cloud message, is refused.
 from __future__ import annotations
 
 import math
-import os
-import shutil
 import sys
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
-# rerun reads this when it is imported: no telemetry unless the user asked for it.
-os.environ.setdefault("RERUN_TELEMETRY_ENABLED", "false")
+from tqdm import tqdm
+from visualization_msgs.msg import Marker
 
-import numpy as np  # noqa: E402
-import rerun as rr  # noqa: E402
-import rerun.blueprint as rrb  # noqa: E402
-from tqdm import tqdm  # noqa: E402
+import msg_adapters as ma
 
-from ..recording.reader import (METADATA_NAME, Index, Recording, RecordingError,  # noqa: E402
-                     mcap_file)
+from ..recording.reader import METADATA_NAME, Index, Recording, RecordingError, mcap_file
+from ..ros.interface import TOPICS
+from .sink import LINE_GROUPS, SERIES, RerunSink, ViewerError, blueprint, open_stream
 
-APP_ID = "sawtooth_twin"
-TIMELINE = "sim_time"
+CLOUD = ("/" + TOPICS["cloud"].name, TOPICS["cloud"].type_name)
+MARKERS = ("/" + TOPICS["markers"].name, TOPICS["markers"].type_name)
+SCALARS = {entity: ("/" + TOPICS[key].name, TOPICS[key].type_name)  # entity -> suffix, schema
+           for key, entity in SERIES.items()}
+DIAGNOSTICS = (TOPICS["diagnostics"].name, TOPICS["diagnostics"].type_name)
 
-CLOUD = ("/particles/cloud", "sensor_msgs/msg/PointCloud2")
-MARKERS = ("/channel/markers", "visualization_msgs/msg/MarkerArray")
-SCALARS = {  # rerun entity -> (topic suffix, schema)
-    "plots/drift_speed": ("/drift_speed", "std_msgs/msg/Float64"),
-    "plots/amplitude": ("/shaker/amplitude", "std_msgs/msg/Float64"),
-    "plots/frequency": ("/shaker/frequency", "std_msgs/msg/Float64"),
-}
-DIAGNOSTICS = ("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray")
 
-ARROW_SECONDS = 0.05
-"""Velocity arrows show the displacement over this time [s] (v = 0.2 m/s -> 10 mm arrow)."""
-SPHERE_RGB = (150, 155, 165)     # steel
-TRACER_RGB = (230, 85, 13)       # orange
-ARROW_RGB = (60, 120, 220)
-FLUSH_FRAMES = 256               # frames buffered before one columnar send (bounds memory)
-
-# sensor_msgs/PointField datatypes -> numpy scalar codes (without byte order)
-_POINTFIELD_TYPES = {1: "i1", 2: "u1", 3: "i2", 4: "u2", 5: "i4", 6: "u4", 7: "f4", 8: "f8"}
-_MARKER_LINE_STRIP, _MARKER_LINE_LIST, _MARKER_ADD = 4, 5, 0
-_DIAG_LEVELS = {0: "INFO", 1: "WARN", 2: "ERROR", 3: "DEBUG"}   # OK, WARN, ERROR, STALE
 class ReplayError(RecordingError):
     """The input cannot be replayed; the message names what was wrong and what is allowed."""
 
@@ -160,176 +138,6 @@ def find_topics(channels: dict[str, str], namespace: str | None = None) -> Topic
                   diagnostics=diag or pick(*DIAGNOSTICS))
 
 
-def decode_cloud(msg: Any) -> dict[str, np.ndarray]:
-    """A decoded sensor_msgs/PointCloud2 -> one native-endian array per field (length N).
-
-    Reads the layout from ``msg.fields`` (offset, datatype, count), ``point_step``,
-    ``row_step`` and ``is_bigendian``; fields with count > 1 give (N, count) arrays.
-    """
-    order = ">" if msg.is_bigendian else "<"
-    names, formats, offsets = [], [], []
-    for f in msg.fields:
-        code = _POINTFIELD_TYPES.get(f.datatype)
-        if code is None:
-            raise ReplayError(f"PointCloud2 field {f.name!r} has datatype {f.datatype}; "
-                              f"allowed: {sorted(_POINTFIELD_TYPES)}")
-        names.append(f.name)
-        formats.append((order + code, (f.count,)) if f.count > 1 else order + code)
-        offsets.append(f.offset)
-    dtype = np.dtype({"names": names, "formats": formats, "offsets": offsets,
-                      "itemsize": msg.point_step})
-    width, height = msg.width, msg.height
-    row_bytes = width * msg.point_step
-    data = np.frombuffer(bytes(msg.data), dtype=np.uint8)
-    if msg.row_step < row_bytes or data.size < msg.row_step * height:
-        raise ReplayError(f"PointCloud2 of {width} x {height} points, point_step "
-                          f"{msg.point_step}, row_step {msg.row_step} does not fit its "
-                          f"{data.size} bytes of data")
-    rows = data[: msg.row_step * height].reshape(height, msg.row_step)[:, :row_bytes]
-    points = np.ascontiguousarray(rows).view(dtype).reshape(-1)
-    return {n: points[n].astype(points[n].dtype.newbyteorder("=")) for n in names}
-
-
-def _pose_matrix(pose: Any) -> tuple[np.ndarray, np.ndarray]:
-    """geometry_msgs/Pose -> (3x3 rotation, translation)."""
-    q = pose.orientation
-    x, y, z, w = q.x, q.y, q.z, q.w
-    n = x * x + y * y + z * z + w * w
-    if n == 0.0:   # an unset quaternion (all zero) means identity in RViz too
-        return np.eye(3), np.array([pose.position.x, pose.position.y, pose.position.z])
-    s = 2.0 / n
-    rot = np.array([[1 - s * (y * y + z * z), s * (x * y - z * w), s * (x * z + y * w)],
-                    [s * (x * y + z * w), 1 - s * (x * x + z * z), s * (y * z - x * w)],
-                    [s * (x * z - y * w), s * (y * z + x * w), 1 - s * (x * x + y * y)]])
-    return rot, np.array([pose.position.x, pose.position.y, pose.position.z])
-
-
-def marker_strips(marker: Any) -> list[np.ndarray]:
-    """A LINE_STRIP or LINE_LIST marker -> 2-D polylines [m] in the marker's frame.
-
-    The marker's pose is applied; a LINE_LIST gives one two-point strip per segment.
-    """
-    pts = np.array([[p.x, p.y, p.z] for p in marker.points], dtype=np.float64).reshape(-1, 3)
-    rot, trans = _pose_matrix(marker.pose)
-    xy = (pts @ rot.T + trans)[:, :2]
-    if marker.type == _MARKER_LINE_STRIP:
-        return [xy] if len(xy) >= 2 else []
-    if marker.type == _MARKER_LINE_LIST:
-        return [xy[i:i + 2] for i in range(0, len(xy) - 1, 2)]
-    return []
-
-
-def _rgba(color: Any) -> tuple[int, int, int, int] | None:
-    """std_msgs/ColorRGBA (0-1 floats) -> RGBA bytes; None when unset (all zero)."""
-    c = (color.r, color.g, color.b, color.a)
-    if not any(c):
-        return None
-    return tuple(int(round(255 * min(max(v, 0.0), 1.0))) for v in c)  # type: ignore[return-value]
-
-
-def _diag_level(level: int | bytes) -> str | None:
-    """DiagnosticStatus level (a ROS ``byte``: int here, bytes from rclpy) -> rerun level."""
-    return _DIAG_LEVELS.get(level[0] if isinstance(level, bytes) else int(level))
-
-
-def _log_markers(rec: rr.RecordingStream, msg: Any, logged: set[str]) -> None:
-    """Log the walls and cells of one MarkerArray as static line strips."""
-    groups: dict[str, tuple[list[np.ndarray], list[Any], list[float]]] = {}
-    for m in msg.markers:
-        if m.action != _MARKER_ADD or m.ns not in ("walls", "cells"):
-            continue
-        strips = marker_strips(m)
-        strips_, colors, radii = groups.setdefault(f"channel/{m.ns}", ([], [], []))
-        strips_ += strips
-        colors += [_rgba(m.color)] * len(strips)
-        radii += [0.5 * m.scale.x] * len(strips)   # scale.x is the line width [m]
-    for entity, (strips, colors, radii) in groups.items():
-        if not strips:
-            continue
-        rec.log(entity, rr.LineStrips2D(
-            strips,
-            colors=colors if all(c is not None for c in colors) else None,
-            radii=radii if all(r > 0 for r in radii) else None), static=True)
-        logged.add(entity)
-
-
-class _SphereBuffer:
-    """Frames of spheres buffered and sent with ``send_columns`` (far fewer calls than log)."""
-
-    def __init__(self, rec: rr.RecordingStream, radius: float, velocities: bool) -> None:
-        self.rec, self.radius, self.velocities = rec, radius, velocities
-        self._clear()
-
-    def _clear(self) -> None:
-        self.times: list[int] = []
-        self.pos: list[np.ndarray] = []
-        self.rgb: list[np.ndarray] = []
-        self.vel: list[np.ndarray] = []
-
-    def add(self, t_ns: int, cols: dict[str, np.ndarray], topic: str) -> None:
-        missing = [k for k in ("x", "y") + (("vx", "vy") if self.velocities else ())
-                   if k not in cols]
-        if missing:
-            raise ReplayError(f"{topic} at {t_ns * 1e-9:.6g} s lacks the field(s) "
-                              f"{', '.join(missing)}; it has {', '.join(cols)}")
-        order = np.argsort(cols["id"], kind="stable") if "id" in cols else slice(None)
-        xy = np.column_stack([cols["x"], cols["y"]]).astype(np.float32)[order]
-        tracer = (cols["tracer"] != 0)[order] if "tracer" in cols else np.zeros(len(xy), bool)
-        self.times.append(t_ns)
-        self.pos.append(xy)
-        self.rgb.append(np.where(tracer[:, None], TRACER_RGB, SPHERE_RGB).astype(np.uint8))
-        if self.velocities:
-            v = np.column_stack([cols["vx"], cols["vy"]]).astype(np.float32)[order]
-            self.vel.append(v * ARROW_SECONDS)
-        if len(self.times) >= FLUSH_FRAMES:
-            self.flush()
-
-    def flush(self) -> None:
-        if not self.times:
-            return
-        lengths = np.array([len(p) for p in self.pos])
-        pos = np.concatenate(self.pos)
-        time = rr.TimeColumn(TIMELINE, duration=np.array(self.times, dtype="timedelta64[ns]"))
-        self.rec.send_columns("spheres", indexes=[time], columns=rr.Points2D.columns(
-            positions=pos, radii=np.full(len(pos), self.radius, np.float32),
-            colors=np.concatenate(self.rgb)).partition(lengths))
-        if self.velocities:
-            self.rec.send_columns("spheres/velocity", indexes=[time], columns=rr.Arrows2D.columns(
-                origins=pos, vectors=np.concatenate(self.vel),
-                colors=np.tile(np.array(ARROW_RGB, np.uint8), (len(pos), 1))
-            ).partition(lengths))
-        self._clear()
-
-
-def _blueprint(scalars: Iterable[str]) -> rrb.Blueprint:
-    """The channel and spheres in one 2-D view, each drive/drift series in its own plot."""
-    return rrb.Blueprint(rrb.Horizontal(
-        rrb.Spatial2DView(origin="/", contents=["/channel/**", "/spheres/**"], name="channel"),
-        rrb.Vertical(*(rrb.TimeSeriesView(origin=e, name=e.split("/")[-1]) for e in scalars)),
-        column_shares=[3, 1]), collapse_panels=False)
-
-
-def _close(rec: rr.RecordingStream, rrd_path: Path | None) -> None:
-    """Flush every sink and close them (the .rrd gets its footer)."""
-    try:
-        rec.flush()
-    except RuntimeError as exc:   # the gRPC sink never reached the viewer
-        done = f"; {rrd_path} was written" if rrd_path is not None else ""
-        raise ReplayError(f"the rerun viewer did not receive the data ({exc}){done}") from exc
-    finally:
-        rec.disconnect()
-
-
-def _viewer_executable() -> str | None:
-    """The ``rerun`` viewer on PATH, else the one installed beside this Python (a venv that
-    was not activated); None lets rerun search and report."""
-    found = shutil.which("rerun")
-    if found:
-        return found
-    sibling = Path(sys.executable).with_name("rerun")
-    return str(sibling) if sibling.is_file() else None
-
-
 def _radius(meta_records: dict[str, dict[str, str]], path: Path, radius: float | None
             ) -> tuple[float, dict[str, str]]:
     meta = meta_records.get(METADATA_NAME, {})
@@ -393,29 +201,6 @@ def _recovery_warning(index: Index, path: Path, topics: Topics, total: int) -> s
             f"t = {max(times) * 1e-9:.6g} s ({frames} sphere frames), read record by record")
 
 
-def _recording(name: str, rrd_path: Path | None, spawn: bool,
-               blueprint: rrb.Blueprint) -> rr.RecordingStream:
-    """A recording stream writing to the .rrd file, the spawned viewer, or both."""
-    rec = rr.RecordingStream(APP_ID)
-    # Only the simulated time is meaningful; the replay's wall clock is not.
-    rec.set_log_time_enabled(False)
-    rec.set_log_tick_enabled(False)
-    if spawn:
-        try:
-            rr.spawn(connect=False, executable_path=_viewer_executable(), recording=rec)
-        except RuntimeError as exc:    # no viewer executable, or it would not start
-            raise ReplayError(f"cannot open the rerun viewer: {exc}") from exc
-        sinks: list[Any] = [rr.GrpcSink()]
-        if rrd_path is not None:
-            sinks.append(rr.FileSink(str(rrd_path)))
-        rec.set_sinks(*sinks, default_blueprint=blueprint)
-    else:
-        assert rrd_path is not None
-        rec.save(rrd_path, default_blueprint=blueprint)
-    rec.send_recording_name(name)
-    return rec
-
-
 def _output(path: Path, rrd: str | Path | None, spawn: bool) -> Path | None:
     """The .rrd to write: as given, or beside the MCAP when there is no viewer either."""
     if rrd is None:
@@ -430,7 +215,8 @@ def _output(path: Path, rrd: str | Path | None, spawn: bool) -> Path | None:
 
 def replay(mcap_path: str | Path, *, rrd: str | Path | None = None, spawn: bool = False,
            velocities: bool = False, namespace: str | None = None,
-           radius: float | None = None, progress: bool = True) -> ReplaySummary:
+           radius: float | None = None, progress: bool = True,
+           flush_frames: int | None = None) -> ReplaySummary:
     """Log a twin recording (MCAP) to rerun.
 
     ``rrd``: write the recording to this .rrd file (headless). ``spawn``: open a rerun viewer
@@ -438,22 +224,25 @@ def replay(mcap_path: str | Path, *, rrd: str | Path | None = None, spawn: bool 
     ``velocities``: add velocity arrows (displacement over ``ARROW_SECONDS``).
     ``namespace``: which twin, when the file holds several. ``radius`` [m]: the sphere radius,
     overriding the recording's metadata (needed when the metadata is absent).
-    ``progress``: a progress bar over the messages.
+    ``progress``: a progress bar over the messages. ``flush_frames``: sphere frames the sink
+    buffers before one send (default ``sink.FLUSH_FRAMES``).
     A file without a valid summary (cut short) is replayed as far as its records are complete,
     with a warning on stderr and ``recovered`` True in the summary.
     Raises ``ReplayError`` on input that cannot be replayed.
     """
     try:
         return _replay(mcap_path, rrd=rrd, spawn=spawn, velocities=velocities,
-                       namespace=namespace, radius=radius, progress=progress)
+                       namespace=namespace, radius=radius, progress=progress,
+                       flush_frames=flush_frames)
     except ReplayError:
         raise
-    except RecordingError as exc:      # from the shared reader: the same words, our class
+    except (RecordingError, ViewerError) as exc:   # the reader's and the sink's words
         raise ReplayError(str(exc)) from None
 
 
 def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, velocities: bool,
-            namespace: str | None, radius: float | None, progress: bool) -> ReplaySummary:
+            namespace: str | None, radius: float | None, progress: bool,
+            flush_frames: int | None) -> ReplaySummary:
     path = mcap_file(mcap_path)
     rrd_path = _output(path, rrd, spawn)
     with Recording(path) as recording:
@@ -469,14 +258,12 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
         if index.recovered:
             print(_recovery_warning(index, path, topics, total), file=sys.stderr, flush=True)
         name = f"{path.stem} {topics.namespace}" if topics.namespace else path.stem
-        rec = _recording(name, rrd_path, spawn, _blueprint(topics.scalars))
-        logged: set[str] = set()
+        sink = RerunSink(open_stream(name, rrd=rrd_path, spawn=spawn,
+                                     layout=blueprint(topics.scalars)),
+                         radius=sphere_radius, velocities=velocities,
+                         **({} if flush_frames is None else {"flush_frames": flush_frames}))
         if "scene_yaml" in meta:
-            rec.log("scene", rr.TextDocument(f"```yaml\n{meta['scene_yaml'].rstrip()}\n```",
-                                             media_type="text/markdown"), static=True)
-            logged.add("scene")
-        spheres = _SphereBuffer(rec, sphere_radius, velocities)
-        series: dict[str, tuple[list[int], list[float]]] = {e: ([], []) for e in topics.scalars}
+            sink.scene(meta["scene_yaml"])
         entity_of = {t: e for e, t in topics.scalars.items()}
         frames, times = 0, []
         messages = recording.messages(_wanted(topics))
@@ -487,35 +274,41 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
                     topic, t = channel.topic, message.log_time
                     bar.update()
                     if topic == topics.markers:      # static: not part of the time span
-                        _log_markers(rec, msg, logged)
+                        sink.lines(_decoded(ma.marker_lines, _line_markers(msg), topic, t))
                         continue
                     times.append(t)
                     if topic == topics.cloud:
-                        spheres.add(t, decode_cloud(msg), topic)
+                        try:
+                            sink.spheres(t, _decoded(ma.cloud_arrays, msg, topic, t))
+                        except KeyError as exc:
+                            raise ReplayError(f"{topic} {exc.args[0]}") from None
                         frames += 1
                     elif topic in entity_of:
-                        ts, vs = series[entity_of[topic]]
-                        ts.append(t)
-                        vs.append(float(msg.data))
+                        sink.scalar(entity_of[topic], t, msg.data)
                     else:   # diagnostics: few messages, logged row by row
-                        rec.set_time(TIMELINE, duration=np.timedelta64(t, "ns"))
-                        for st in msg.status:
-                            rec.log("diagnostics", rr.TextLog(
-                                f"{st.name}: {st.message}", level=_diag_level(st.level)))
-                            logged.add("diagnostics")
-            spheres.flush()
-            for entity, (ts, vs) in series.items():
-                if ts:
-                    rec.send_columns(entity, indexes=[rr.TimeColumn(
-                        TIMELINE, duration=np.array(ts, dtype="timedelta64[ns]"))],
-                        columns=rr.Scalars.columns(scalars=np.array(vs)))
-                    logged.add(entity)
+                        sink.diagnostics(t, _decoded(ma.diagnostic_statuses, msg, topic, t))
+            sink.flush()
         finally:
             messages.close()     # the streaming read's file, now rather than at collection
-            _close(rec, rrd_path)
+            sink.close(rrd=rrd_path)
     if frames == 0:
         raise ReplayError(f"{topics.cloud} in {path} has no messages: nothing to replay")
-    logged |= {"spheres"} | ({"spheres/velocity"} if velocities else set())
-    return ReplaySummary(frames=frames, entities=tuple(sorted(logged)),
+    return ReplaySummary(frames=frames, entities=tuple(sorted(sink.logged)),
                          t_start=min(times) * 1e-9, t_end=max(times) * 1e-9,
                          namespace=topics.namespace, rrd=rrd_path, recovered=index.recovered)
+
+
+def _line_markers(msg: Any) -> SimpleNamespace:
+    """The markers the sink draws: the line strips and lists of its line groups (other
+    markers are left alone, whatever their type)."""
+    return SimpleNamespace(markers=[m for m in msg.markers if m.ns in LINE_GROUPS
+                                    and m.type in (Marker.LINE_STRIP, Marker.LINE_LIST)])
+
+
+def _decoded(decode: Any, msg: Any, topic: str, t_ns: int) -> Any:
+    """``decode(msg)``; a message it refuses (ValueError) is a ReplayError naming the topic
+    and the time."""
+    try:
+        return decode(msg)
+    except ValueError as exc:
+        raise ReplayError(f"{topic} at {t_ns * 1e-9:.6g} s: {exc}") from None
