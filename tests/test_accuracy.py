@@ -14,8 +14,10 @@ import pytest
 
 from sawtooth_twin import Scene, Simulator, SimulationUnstable
 from sawtooth_twin.cli import main
-from sawtooth_twin.studies import accuracy as acc
-from sawtooth_twin.studies.sweep import apply_changes
+from sawtooth_twin.engine.integrators import METHODS
+from sawtooth_twin.studies.accuracy import analysis, cases, report
+from sawtooth_twin.studies.accuracy.run import run_studies
+from sawtooth_twin.studies.spec import apply_changes
 
 from conftest import MASS, R, TABLE_I
 from reference import undamped_hertz_duration
@@ -25,18 +27,18 @@ DTS = {"gear5": [1e-6, 1.6e-5], "verlet": [1e-6, 1.6e-5]}
 
 def small_scene() -> dict:
     """The standard scene cut to two cells at fill 0.4 (a quick drift run)."""
-    return apply_changes(acc.standard_scene(), {"channel.cells": 2, "particles.fill": 0.4})
+    return apply_changes(cases.standard_scene(), {"channel.cells": 2, "particles.fill": 0.4})
 
 
 def rows_of(study) -> list:
-    return acc.run_studies([study], workers=0, progress=False)
+    return run_studies([study], workers=0, progress=False)
 
 
 # ----------------------------------------------------------------------------- a
 
 def test_collision_errors_are_finite_and_restitution_error_shrinks_with_dt():
-    cases = acc.collision_cases(speeds=(0.5,))
-    rows = rows_of(acc.collision_study(DTS, cases=cases, repeats=1))
+    collisions = cases.collision_cases(speeds=(0.5,))
+    rows = rows_of(analysis.collision_study(DTS, cases=collisions, repeats=1))
     assert len(rows) == 2 * 2 * 2  # methods x dts x (restitution, duration)
     for m in DTS:
         fine, coarse = (next(r for r in rows if (r.method, r.dt, r.quantity)
@@ -54,18 +56,18 @@ def test_collision_errors_are_finite_and_restitution_error_shrinks_with_dt():
 
 def test_undamped_collision_reference_is_hertz_closed_form():
     """The study's plumbing (m_eff, k_n, d, speeds) against Hertz's formula, not our code."""
-    base = apply_changes(acc.standard_scene(), {"contacts.particle.gamma_n": 0.0,
+    base = apply_changes(cases.standard_scene(), {"contacts.particle.gamma_n": 0.0,
                                                 "contacts.wall.restitution": 1.0})
-    cases = acc.collision_cases(base, speeds=(0.2,))
-    assert {c.kind for c in cases} == {"sphere-sphere", "sphere-wall"}
-    for case in cases:
+    collisions = cases.collision_cases(base, speeds=(0.2,))
+    assert {c.kind for c in collisions} == {"sphere-sphere", "sphere-wall"}
+    for case in collisions:
         m_eff = MASS / 2 if case.kind == "sphere-sphere" else MASS
         k_n = TABLE_I["k_n"] if case.kind == "sphere-sphere" else TABLE_I["k_nw"]
         e, t_c = case.reference()
         assert e == pytest.approx(1.0, abs=1e-8)
         assert t_c == pytest.approx(undamped_hertz_duration(0.2, k_n=k_n, m_eff=m_eff, d=2 * R),
                                     rel=1e-4)  # 2.9433 is given to 5 digits
-    rows = rows_of(acc.collision_study({"verlet": [2e-6]}, cases=cases, repeats=1))
+    rows = rows_of(analysis.collision_study({"verlet": [2e-6]}, cases=collisions, repeats=1))
     (rest,) = [r for r in rows if r.quantity == "restitution"]
     assert rest.error < 1e-4  # verlet conserves energy of an undamped collision closely
 
@@ -73,8 +75,8 @@ def test_undamped_collision_reference_is_hertz_closed_form():
 # ----------------------------------------------------------------------------- b
 
 def test_trajectory_scene_starts_rolling_without_overlap():
-    setup = acc.TrajectorySetup(count=30, speed=0.2)
-    data = acc.trajectory_scene(setup)
+    setup = cases.TrajectorySetup(count=30, speed=0.2)
+    data = cases.trajectory_scene(setup)
     scene = Scene.from_dict({**data, "integrator": {"method": "gear5", "dt": 1e-6}})
     p = scene.particles
     assert p.count == 30
@@ -88,9 +90,9 @@ def test_trajectory_scene_starts_rolling_without_overlap():
 
 
 def test_trajectory_errors_are_finite_and_shrink_with_dt():
-    setup = acc.TrajectorySetup(duration=0.01, checkpoints=2, reference_dt=2e-7, check_dt=4e-7)
+    setup = cases.TrajectorySetup(duration=0.01, checkpoints=2, reference_dt=2e-7, check_dt=4e-7)
     dts = {"gear5": [2e-6, 1e-5], "verlet": [2e-6, 1e-5]}
-    rows = rows_of(acc.trajectory_study(dts, setup=setup))
+    rows = rows_of(analysis.trajectory_study(dts, setup=setup))
     (check,) = [r for r in rows if r.quantity == "reference_check"]
     for m in dts:
         fine, coarse = sorted((r for r in rows if r.method == m and r.quantity == "position"),
@@ -109,24 +111,30 @@ def test_trajectory_errors_are_finite_and_shrink_with_dt():
 
 # ----------------------------------------------------------------------------- c
 
-def test_unchecked_bypasses_the_check_only_inside():
+def test_the_check_is_off_only_where_asked():
+    """Past the limit a scene is refused, unless the simulator is built with check=False; the
+    refusal also holds for a drive set later on a checked one."""
     data = small_scene()
-    limit = acc.scene_limit(data, "verlet")
+    limit = cases.scene_limit(data, "verlet")
     scene = Scene.from_dict(apply_changes(data, {"integrator.method": "verlet",
                                                  "integrator.dt": 2 * limit}))
     with pytest.raises(SimulationUnstable, match="largest dt"):
         Simulator(scene)
-    with acc.unchecked():
-        Simulator(scene).run(0.01)
+    Simulator(scene, check=False).run(0.01)
     with pytest.raises(SimulationUnstable, match="largest dt"):
         Simulator(scene)
+    at_limit = Scene.from_dict(apply_changes(data, {"integrator.method": "verlet",
+                                                    "integrator.dt": limit}))
+    with pytest.raises(SimulationUnstable):  # impacts this fast need a smaller dt or harder k_n
+        Simulator(at_limit).set_drive(0.03, 12.0)
+    Simulator(at_limit, check=False).set_drive(0.03, 12.0)
 
 
 def test_drift_study_errors_follow_from_seeds_which_equal_direct_runs():
     data = small_scene()
-    limit = acc.round_down(acc.scene_limit(data, "verlet"))
-    setup = acc.DriftSetup(seeds=2, duration=0.4, warmup=0.1, reference=("gear5", 1e-5))
-    study = acc.drift_study({"verlet": [limit, 1.5 * limit]}, setup=setup, scene=data)
+    limit = cases.round_down(cases.scene_limit(data, "verlet"))
+    setup = cases.DriftSetup(seeds=2, duration=0.4, warmup=0.1, reference=("gear5", 1e-5))
+    study = analysis.drift_study({"verlet": [limit, 1.5 * limit]}, setup=setup, scene=data)
     rows = rows_of(study)
     drift = {(r.method, r.dt): r for r in rows if r.study == "c" and r.quantity == "drift_speed"}
     seeds = [r for r in rows if r.study == "c_seed"]
@@ -157,7 +165,7 @@ def test_drift_study_errors_follow_from_seeds_which_equal_direct_runs():
 # ----------------------------------------------------------------------------- conclusion
 
 def _c(method, dt, error, stderr, wall, checked=True, status="ok", ref=False):
-    return acc.Row(study="c", quantity="drift_speed", method=method, dt=dt, checked=checked,
+    return analysis.Row(study="c", quantity="drift_speed", method=method, dt=dt, checked=checked,
                    runs=8, status=status, value=-0.012 * (1 + error), value_stderr=2e-4,
                    reference=-0.012, reference_stderr=2e-4, error=error, error_stderr=stderr,
                    resolved=abs(error) > 2 * stderr, wall_time=wall,
@@ -178,39 +186,39 @@ HAND_MADE = [
 
 
 def test_conclusion_is_the_cheapest_accepted_checked_setting():
-    c = acc.conclude(HAND_MADE)
+    c = analysis.conclude(HAND_MADE)
     assert (c.method, c.dt) == ("verlet", 1e-4)
     assert c.speedup == pytest.approx(0.5 / 0.05)
     assert set(c.passing) == {("gear5", 2.5e-6), ("gear5", 1e-5), ("verlet", 1e-5),
                               ("verlet", 1e-4)}
-    assert acc.conclude([r for r in HAND_MADE if r.method == "gear5"]).dt == 1e-5
-    assert acc.conclude([]) is None
+    assert analysis.conclude([r for r in HAND_MADE if r.method == "gear5"]).dt == 1e-5
+    assert analysis.conclude([]) is None
 
 
 def test_report_files_read_back(tmp_path):
     rows = HAND_MADE + [
-        acc.Row(study="a", quantity=q, method=m, dt=dt, value=np.float64(0.7),
+        analysis.Row(study="a", quantity=q, method=m, dt=dt, value=np.float64(0.7),
                 reference=0.7001, error=np.float64(dt * 10), wall_time=1e-3 / dt * 1e-6,
                 steps=np.int64(100), note="largest of 6 collisions: x")
-        for m in acc.METHODS for dt in (1e-6, 1e-5) for q in ("restitution", "duration")] + [
-        acc.Row(study="b", quantity="reference_check", method="gear5", dt=2e-7, error=2e-8),
-        *[acc.Row(study="b", quantity="position", method=m, dt=dt, error=dt * 0.1,
+        for m in METHODS for dt in (1e-6, 1e-5) for q in ("restitution", "duration")] + [
+        analysis.Row(study="b", quantity="reference_check", method="gear5", dt=2e-7, error=2e-8),
+        *[analysis.Row(study="b", quantity="position", method=m, dt=dt, error=dt * 0.1,
                   reference_stderr=2e-8, resolved=True, wall_time=1e-8 / dt)
-          for m in acc.METHODS for dt in (1e-6, 1e-5)]]
-    csv_path, md_path, png_path = acc.write_report(rows, tmp_path, command="test",
+          for m in METHODS for dt in (1e-6, 1e-5)]]
+    csv_path, md_path, png_path = report.write_report(rows, tmp_path, command="test",
                                                    wall_time=1.0)
     with open(csv_path, newline="") as fh:  # the csv module, not our reader
         records = list(csv.DictReader(fh))
     assert len(records) == len(rows)
-    assert list(records[0]) == [f.name for f in fields(acc.Row)]
+    assert list(records[0]) == [f.name for f in fields(analysis.Row)]
     for rec, row in zip(records, rows):
         assert rec["study"] == row.study and float(rec["dt"]) == row.dt
         assert float(rec["value"]) == row.value or math.isnan(row.value)  # numbers, any type
         assert (math.isnan(row.error) and rec["error"] == "nan") or \
             float(rec["error"]) == row.error
-    back = acc.read_csv(csv_path)
+    back = report.read_csv(csv_path)
     for a, b in zip(back, rows):
-        for f in fields(acc.Row):
+        for f in fields(analysis.Row):
             x, y = getattr(a, f.name), getattr(b, f.name)
             assert x == y or (isinstance(x, float) and math.isnan(x) and math.isnan(y)), f.name
     import matplotlib.image
@@ -237,8 +245,8 @@ def test_sweep_fast_runs_the_concluded_integrator(tmp_path):
     with open(out, newline="") as fh:
         (row,) = list(csv.DictReader(fh))
     assert row["status"] == "ok"
-    assert row["method"] == acc.FAST_INTEGRATOR["method"]
-    assert float(row["dt"]) == acc.FAST_INTEGRATOR["dt"]
+    assert row["method"] == analysis.FAST_INTEGRATOR["method"]
+    assert float(row["dt"]) == analysis.FAST_INTEGRATOR["dt"]
     for extra in (["--dt", "1e-5"], ["--method", "gear5"]):
         with pytest.raises(SystemExit) as exc:
             main(["sweep", str(spec), "--fast", *extra, "--out", str(out)])
@@ -246,9 +254,9 @@ def test_sweep_fast_runs_the_concluded_integrator(tmp_path):
 
 
 def test_fast_integrator_is_accepted_by_the_standard_scene():
-    assert acc.FAST_INTEGRATOR["method"] in acc.METHODS
-    assert acc.FAST_INTEGRATOR["dt"] <= acc.scene_limit(acc.standard_scene(),
-                                                        acc.FAST_INTEGRATOR["method"])
+    assert analysis.FAST_INTEGRATOR["method"] in METHODS
+    assert analysis.FAST_INTEGRATOR["dt"] <= cases.scene_limit(cases.standard_scene(),
+                                                        analysis.FAST_INTEGRATOR["method"])
 
 
 def test_accuracy_command_refuses_bad_budgets(capsys):
@@ -266,5 +274,5 @@ def test_fast_integrator_is_the_committed_conclusion():
     path = ROOT / "docs" / "accuracy" / "accuracy.csv"
     if not path.exists():
         pytest.skip("no committed accuracy study")
-    c = acc.conclude(acc.read_csv(path))
-    assert {"method": c.method, "dt": c.dt} == acc.FAST_INTEGRATOR
+    c = analysis.conclude(report.read_csv(path))
+    assert {"method": c.method, "dt": c.dt} == analysis.FAST_INTEGRATOR

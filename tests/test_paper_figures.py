@@ -10,9 +10,11 @@ import pytest
 import yaml
 
 from sawtooth_twin import Scene
-from sawtooth_twin.engine import limits as stability
+from sawtooth_twin.engine.limits import check_scene
 from sawtooth_twin.studies import paper
-from sawtooth_twin.studies.sweep import csv_cell, load_spec, run_one
+from sawtooth_twin.studies.protocol import run_one
+from sawtooth_twin.studies.spec import load_spec
+from sawtooth_twin.studies.store import csv_cell
 
 from conftest import ROOT, scene_dict
 
@@ -125,7 +127,7 @@ def test_committed_specs_build_scenes_the_engine_accepts(name):
         if key in seen:  # seeds change nothing the check looks at
             continue
         seen.add(key)
-        stability.check_scene(Scene.from_dict(task.scene))  # raises when it would be refused
+        check_scene(Scene.from_dict(task.scene))  # raises when it would be refused
 
 
 def test_figure_5_splits_by_face_when_the_csv_has_the_columns(small_sweep, tmp_path):

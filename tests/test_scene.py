@@ -98,7 +98,7 @@ STANDARD = ROOT / "config" / "scenes" / "standard.yaml"
 def standard_with(**changes) -> dict:
     """The standard scene as a dict, with dotted keys set (None deletes)."""
     from sawtooth_twin.resources import load_yaml
-    from sawtooth_twin.studies.sweep import apply_changes
+    from sawtooth_twin.studies.spec import apply_changes
 
     return apply_changes(load_yaml(STANDARD.read_text(), source="standard"), changes)
 

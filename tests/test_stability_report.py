@@ -9,16 +9,17 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from sawtooth_twin import Scene
+from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.engine.geometry import channel_geometry
-from sawtooth_twin.studies.stability import (CASES, OUTCOMES, Result, _max_overlaps, run_case,
+from sawtooth_twin.studies.stability import (CASES, OUTCOMES, Result, max_overlaps, run_case,
                                              run_guarded, standard_scene, write_report)
-from sawtooth_twin.studies.sweep import apply_changes
+from sawtooth_twin.studies.spec import apply_changes
 from sawtooth_twin.engine.limits import max_stable_dt
 
 from conftest import ROOT, scene_dict
 
 BY_NAME = {c.name: c for c in CASES}
+CASE_SHORT = replace(BY_NAME["touching_head_on"], duration=0.01)
 NUMBERS = ("dt", "sim_time", "max_overlap_pair", "max_overlap_wall", "max_speed",
            "drift_speed", "drift_stderr", "wall_time")
 
@@ -84,27 +85,27 @@ def test_a_case_past_its_limit_is_killed_as_a_hang():
     no_nan(r)
 
 
-def test_anything_else_is_failed_not_hidden(monkeypatch):
-    """Faults injected into the engine: an unexpected exception, and a NaN no guard caught."""
-    from sawtooth_twin.engine.simulator import Simulator
+class Broken(Simulator):
+    """A run that raises what no engine code raises."""
 
-    case, base = replace(BY_NAME["touching_head_on"], duration=0.01), standard_scene()
-    run = Simulator.run
-
-    def broken(self, seconds, **kw):
+    def run(self, seconds, **kw):
         raise ZeroDivisionError("injected")
 
-    monkeypatch.setattr(Simulator, "run", broken)
-    r = run_case(case, base)
-    assert r.outcome == "failed" and r.message.startswith("ZeroDivisionError: injected")
 
-    def silent_nan(self, seconds, **kw):  # after the last chunk, where no guard looks again
-        run(self, seconds, **kw)
-        if self.time >= case.duration - 0.5 * self.dt:
+class SilentNaN(Simulator):
+    """A run that leaves a NaN after its last chunk, where no guard looks again."""
+
+    def run(self, seconds, **kw):
+        super().run(seconds, **kw)
+        if self.time >= CASE_SHORT.duration - 0.5 * self.dt:
             self.state.trans[1, 0, 0] = np.nan
 
-    monkeypatch.setattr(Simulator, "run", silent_nan)
-    r = run_case(case, base)
+
+def test_anything_else_is_failed_not_hidden():
+    """Faults injected into the engine: an unexpected exception, and a NaN no guard caught."""
+    r = run_case(CASE_SHORT, standard_scene(), make_simulator=Broken)
+    assert r.outcome == "failed" and r.message.startswith("ZeroDivisionError: injected")
+    r = run_case(CASE_SHORT, standard_scene(), make_simulator=SilentNaN)
     assert r.outcome == "failed" and "NaN" in r.message
 
 
@@ -120,7 +121,7 @@ def test_overlaps_against_hand_geometry():
     pos = np.array([[0.0, 0.001], [0.0, 0.1 - 0.009],  # 10 mm apart through the seam
                     [W / 2 - 0.8 * R, 0.05]])           # 0.2 R into the right wall
     fake = SimpleNamespace(positions=pos, scene=scene, geometry=geom)
-    pair, wall = _max_overlaps(fake)
+    pair, wall = max_overlaps(fake)
     assert pair == pytest.approx(0.002 / d, rel=1e-9)
     assert wall == pytest.approx(0.2 * R / d, rel=1e-9)
 

@@ -13,9 +13,11 @@ import pytest
 from sawtooth_twin import Scene, Simulator, SceneError, SimulationUnstable
 from sawtooth_twin.cli import main
 from sawtooth_twin.engine.geometry import FACES
-from sawtooth_twin.studies.sweep import (FACE_COLUMNS, OBSERVABLE_COLUMNS, RunLength, SpecError, advance,
-                                 apply_changes, csv_cell, laps_done, load_spec, parse_spec,
-                                 run_one, run_sweep)
+from sawtooth_twin.studies.protocol import FACE_COLUMNS, advance, laps_done, run_one
+from sawtooth_twin.studies.spec import (OBSERVABLE_COLUMNS, RunLength, SpecError, apply_changes,
+                                        load_spec, parse_spec)
+from sawtooth_twin.studies.store import csv_cell
+from sawtooth_twin.studies.sweep import run_sweep
 
 from conftest import ROOT, scene_dict
 

@@ -8,10 +8,9 @@ Sphere 9 of a 30-sphere, 2-cell scene in the first calibrated cell (w = 16 mm, h
 with random rolling starts (rng seed 1); now every line should say "rolled: True"."""
 import numpy as np
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.studies.stability import standard_scene
-from sawtooth_twin.studies.sweep import apply_changes
+from sawtooth_twin.studies.spec import apply_changes, scene_data
 R = 0.006
-base = apply_changes(standard_scene(), {"channel.cells": 2, "channel.passage_width": 0.016,
+base = apply_changes(scene_data("standard"), {"channel.cells": 2, "channel.passage_width": 0.016,
                                         "channel.depth": 0.0254, "particles.fill": None,
                                         "particles.count": 30, "particles.tracer_fraction": None})
 pos = Simulator(Scene.from_dict(base)).positions

@@ -7,7 +7,7 @@ with one change at a time: its drift from 100 s to 300 s, four seeds."""
 import numpy as np
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.studies.sweep import apply_changes, load_spec
+from sawtooth_twin.studies.spec import apply_changes, load_spec
 
 spec = load_spec("config/sweeps/fig2_w16.yaml")
 cell16 = next(t.scene for t in spec.tasks() if dict(t.values)["particles.count"] == 1)

@@ -8,7 +8,7 @@ import time
 
 from ..errors import SceneError
 
-STUDIES = ("a", "b", "c")
+STUDIES = ("a", "b", "c")  # as studies.accuracy.cases.STUDIES (this module loads no study)
 
 
 def add_parser(sub) -> None:
@@ -36,7 +36,8 @@ def add_parser(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the studies, write the report, print the conclusion."""
     # the study, the engine, Dask and matplotlib load only for this subcommand
-    from ..studies import accuracy as acc
+    from ..studies.accuracy import analysis, cases, report
+    from ..studies.accuracy.run import run_studies
 
     only = tuple(args.only or STUDIES)
     if args.seeds < 2:
@@ -47,34 +48,34 @@ def run(args: argparse.Namespace) -> int:
                          "allowed: 0 <= warmup < duration [s]")
     if args.workers is not None and args.workers < 0:
         raise SceneError(f"--workers = {args.workers}; allowed: 0 (this process) or more")
-    drift = acc.DriftSetup(seeds=args.seeds, duration=args.duration, warmup=args.warmup)
-    engine = acc.engine_version()  # now: the workers import this code, whatever changes later
+    drift = cases.DriftSetup(seeds=args.seeds, duration=args.duration, warmup=args.warmup)
+    engine = report.engine_version()  # now: the workers import this code, whatever changes later
     t0 = time.perf_counter()
     studies = []
     if "a" in only:
-        studies.append(acc.collision_study())
+        studies.append(analysis.collision_study())
     if "b" in only:
-        studies.append(acc.trajectory_study())
+        studies.append(analysis.trajectory_study())
     if "c" in only:
-        studies.append(acc.drift_study(setup=drift))
-    rows = acc.run_studies(studies, workers=args.workers, progress=not args.quiet)
+        studies.append(analysis.drift_study(setup=drift))
+    rows = run_studies(studies, workers=args.workers, progress=not args.quiet)
     wall = time.perf_counter() - t0
-    default = acc.DRIFT
+    default = cases.DRIFT
     argv = "sawtooth-twin accuracy" + (f" --only {' '.join(only)}" if args.only else "") + \
         "".join(f" --{k} {v:g}" for k, v, d in (("seeds", drift.seeds, default.seeds),
                                                ("duration", drift.duration, default.duration),
                                                ("warmup", drift.warmup, default.warmup))
                 if v != d)
-    paths = acc.write_report(rows, args.out, command=argv, wall_time=wall, drift=drift,
-                             engine=engine)
-    c = acc.conclude(rows)
+    paths = report.write_report(rows, args.out, command=argv, wall_time=wall, drift=drift,
+                                engine=engine)
+    c = analysis.conclude(rows)
     if c is not None:
         error = f"{100 * c.error:+.1f} %" if math.isfinite(c.error) else ""
         print(f"cheapest within {100 * c.tolerance:g} % of the reference drift: {c.method} at "
               f"dt = {c.dt:.3g} s ({error} +- {100 * c.error_stderr:.1f} %; "
-              f"{acc.RESOLVED_SIGMAS:g} sigma = {100 * c.resolution:.1f} %), "
+              f"{cases.RESOLVED_SIGMAS:g} sigma = {100 * c.resolution:.1f} %), "
               f"{c.speedup:.1f}x faster than {c.baseline[0]} at {c.baseline[1]:g} s")
-        fast = acc.FAST_INTEGRATOR
+        fast = analysis.FAST_INTEGRATOR
         if (c.method, c.dt) != (fast["method"], fast["dt"]):
             print(f"note: sweep --fast uses {fast}; this run concludes otherwise")
     print(f"wrote {', '.join(str(p) for p in paths)} ({wall:.0f} s)")

@@ -5,6 +5,8 @@ import argparse
 import time
 from dataclasses import replace
 
+from ..engine.integrators import METHODS
+
 
 def add_parser(sub) -> None:
     """Register ``simulate``."""
@@ -14,7 +16,7 @@ def add_parser(sub) -> None:
     sim.add_argument("--duration", type=float, default=20.0, help="simulated seconds (20)")
     sim.add_argument("--warmup", type=float, default=2.0,
                      help="seconds left out of the observables (2, at most half the run)")
-    sim.add_argument("--method", choices=("gear5", "verlet"), help="override the integrator")
+    sim.add_argument("--method", choices=METHODS, help="override the integrator")
     sim.add_argument("--dt", type=float, help="override the time step [s]")
     sim.add_argument("--quiet", action="store_true", help="no progress bar")
     sim.set_defaults(func=run)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ..engine.integrators import METHODS
+
 
 def add_parser(sub) -> None:
     """Register ``sweep``."""
@@ -16,7 +18,7 @@ def add_parser(sub) -> None:
                        help="run on this existing Dask scheduler's workers")
     where.add_argument("--workers", type=int,
                        help="local worker processes (default: one per core)")
-    swp.add_argument("--method", choices=("gear5", "verlet"),
+    swp.add_argument("--method", choices=METHODS,
                      help="override every run's integrator")
     swp.add_argument("--dt", type=float, help="override every run's time step [s]")
     swp.add_argument("--fast", action="store_true",
@@ -34,8 +36,9 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         parser.error("--fast sets both the integrator and dt; give either --fast or "
                      "--method/--dt")
     # the sweep, the engine and Dask load only for this subcommand
-    from ..studies.accuracy import FAST_INTEGRATOR
-    from ..studies.sweep import find_spec, load_spec, run_sweep
+    from ..studies.accuracy.analysis import FAST_INTEGRATOR
+    from ..studies.spec import find_spec, load_spec
+    from ..studies.sweep import run_sweep
 
     spec = load_spec(find_spec(args.spec))
     out = Path(args.out or f"{spec.name}.csv")

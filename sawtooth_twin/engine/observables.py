@@ -114,7 +114,7 @@ def _by_face(face: str) -> tuple[Observable, Observable]:
                        "(ChannelGeometry.contact_faces)"),
             Observable(f"gamma_over_90_{face}", "", "wall events",
                        lambda m: _share_over_90(m.gamma[m.faces == face]),
-                       f"the fraction of those above 90 deg"))
+                       "the fraction of those above 90 deg"))
 
 
 OBSERVABLES: tuple[Observable, ...] = (

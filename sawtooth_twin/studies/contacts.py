@@ -16,6 +16,8 @@ import numpy as np
 
 from ..engine.contact_reference import hertz_collision, undamped_hertz_duration
 from ..engine.scene import ContactLaw, Scene
+from .markdown import table
+from .plotting import pyplot, save
 
 SPEEDS = (0.02, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0)  # [m/s] the table's approach speeds
 CURVE_POINTS = 16  # speeds per curve in the PNG (log-spaced over the table's range)
@@ -60,26 +62,22 @@ def table_lines(kinds: Sequence[ContactKind], speeds: Sequence[float] = SPEEDS) 
     """The markdown tables: per kind its constants, then e and the duration at each speed."""
     lines = []
     for c in kinds:
-        lines += [f"{c.kind}: k_n = {c.law.k_n:.6g} N/m, gamma_n = {c.law.gamma_n:.6g} 1/s "
-                  f"({c.origin}), m_eff = {c.m_eff:.4g} kg, d = {c.d:.4g} m", "",
-                  "| v [m/s] | e | contact duration [ms] | undamped Hertz duration [ms] |",
-                  "|---|---|---|---|"]
+        rows = []
         for v in speeds:
             e, t_c = c.collision(v)
             t_0 = undamped_hertz_duration(v, k_n=c.law.k_n, m_eff=c.m_eff, d=c.d)
-            lines.append(f"| {v:g} | {e:.4f} | {1e3 * t_c:.3f} | {1e3 * t_0:.3f} |")
-        lines.append("")
+            rows.append((f"{v:g}", f"{e:.4f}", f"{1e3 * t_c:.3f}", f"{1e3 * t_0:.3f}"))
+        lines += [f"{c.kind}: k_n = {c.law.k_n:.6g} N/m, gamma_n = {c.law.gamma_n:.6g} 1/s "
+                  f"({c.origin}), m_eff = {c.m_eff:.4g} kg, d = {c.d:.4g} m", "",
+                  *table(("v [m/s]", "e", "contact duration [ms]",
+                          "undamped Hertz duration [ms]"), rows), ""]
     return lines
 
 
 def plot(kinds: Sequence[ContactKind], path: Path, *, title: str,
          speeds: Sequence[float] = SPEEDS) -> Path:
     """e(v) and the contact duration against v for every kind, on log speed axes."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     vs = np.geomspace(min(speeds), max(speeds), CURVE_POINTS)
     fig, (ax_e, ax_t) = plt.subplots(1, 2, figsize=(11, 4.4))
     for c in kinds:
@@ -103,8 +101,5 @@ def plot(kinds: Sequence[ContactKind], path: Path, *, title: str,
         ax.grid(True, which="both", alpha=0.25)
         ax.legend(fontsize=7)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, path)

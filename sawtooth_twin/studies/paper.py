@@ -22,8 +22,12 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from ..engine.geometry import FACES, channel_geometry
+from ..engine.observables import GAMMA_BINS
 from ..engine.scene import Scene
-from .sweep import GAMMA_BINS, find_spec, load_spec, read_rows
+from .markdown import row, table
+from .plotting import pyplot, save
+from .spec import find_spec, load_spec
+from .store import read_rows
 
 DILUTE_END = 0.08  # the paper's regime borders in phi/phi_c
 JAMMING_START = 0.6
@@ -192,22 +196,6 @@ def fit_drift(points: Sequence[Point], lo: float = 0.0,
 
 # ----------------------------------------------------------------------------- figures
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    _plt().close(fig)
-    return path
-
-
 def _mm(v: float) -> str:
     return f"{v * 1e3:.3g}" if math.isfinite(v) else "n/a"
 
@@ -256,7 +244,7 @@ def figure2(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     b, b_se, c = fit_drift(coop)
     top = max(points, key=lambda p: p.drift)
     dilute = [p for p in points if p.phi < DILUTE_END]
-    plt = _plt()
+    plt = pyplot()
     fig, (ax, lin) = plt.subplots(1, 2, figsize=(12, 4.8))
     pos = [p for p in points if p.drift > 0]
     _errorbar(ax, pos, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
@@ -278,13 +266,12 @@ def figure2(points: list[Point], out: Path) -> tuple[Path, list[str]]:
         _regimes(a)
         a.grid(True, which="both", alpha=0.25)
         a.legend(fontsize=8)
-    png = _save(fig, out / "fig2_drift_vs_fill.png")
+    png = save(fig, out / "fig2_drift_vs_fill.png")
     lines = [
         "## Fig 2: drift speed against phi/phi_c (A = 7.5 mm, f = 5 Hz)", "",
-        "| phi/phi_c | spheres | seeds | runs done 4 laps | -<v_y> [mm/s] | ± se |",
-        "|---|---|---|---|---|---|",
-        *[f"| {p.phi:.3g} | {p.spheres} | {p.seeds} | {p.complete} | {_mm(p.drift)} | "
-          f"{_mm(p.drift_se)} |" for p in points], "",
+        *table(("phi/phi_c", "spheres", "seeds", "runs done 4 laps", "-<v_y> [mm/s]", "± se"),
+               ((f"{p.phi:.3g}", p.spheres, p.seeds, p.complete, _mm(p.drift), _mm(p.drift_se))
+                for p in points)), "",
         f"- cooperative regime ({DILUTE_END} to {JAMMING_START}, {len(coop)} fills): exponent "
         f"**{b:.2f} ± {b_se:.2f}** (paper: {PAPER_EXPONENT[0]:g} ± {PAPER_EXPONENT[1]:g}); "
         "local exponents "
@@ -310,7 +297,7 @@ def figure8(points: list[Point], out: Path) -> tuple[Path, list[str]]:
                     key=lambda p: p.phi)
     coop = [p.contact_duration for p in points if DILUTE_END <= p.phi < JAMMING_START]
     jam = [p for p in points if p.phi >= JAMMING_START]
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     _errorbar(ax, points, lambda p: p.phi, lambda p: p.contact_duration,
               lambda p: p.contact_duration_se, label="twin", fmt="o-", ms=4)
@@ -318,14 +305,14 @@ def figure8(points: list[Point], out: Path) -> tuple[Path, list[str]]:
            title="Fig 8: sphere-sphere collision duration (5 Hz, 7.5 mm)")
     _regimes(ax)
     ax.grid(True, which="both", alpha=0.25)
-    png = _save(fig, out / "fig8_collision_duration.png")
+    png = save(fig, out / "fig8_collision_duration.png")
     base = float(np.mean(coop)) if coop else math.nan
     peak = max(jam, key=lambda p: p.contact_duration) if jam else None
     lines = [
         "## Fig 8: mean collision duration against phi/phi_c", "",
-        "| phi/phi_c | collisions per seed | mean duration [ms] | ± se |", "|---|---|---|---|",
-        *[f"| {p.phi:.3g} | {p.contact_count:.4g} | {p.contact_duration * 1e3:.3g} | "
-          f"{p.contact_duration_se * 1e3:.2g} |" for p in points], "",
+        *table(("phi/phi_c", "collisions per seed", "mean duration [ms]", "± se"),
+               ((f"{p.phi:.3g}", f"{p.contact_count:.4g}", f"{p.contact_duration * 1e3:.3g}",
+                 f"{p.contact_duration_se * 1e3:.2g}") for p in points)), "",
         f"- mean over the cooperative fills: {base * 1e3:.3g} ms; largest in the jamming regime: "
         + (f"{peak.contact_duration * 1e3:.3g} ms at {peak.phi:.3g}, "
            f"**{peak.contact_duration / base:.2f}x** (paper: doubles)" if peak else "n/a"), ""]
@@ -335,7 +322,7 @@ def figure8(points: list[Point], out: Path) -> tuple[Path, list[str]]:
 def figure4(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     """Drift speed against the short-face angle alpha (6.4 Hz)."""
     points = sorted(points, key=lambda p: p.values["channel.alpha_deg"])
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     _errorbar(ax, points, lambda p: p.values["channel.alpha_deg"], lambda p: p.drift,
               lambda p: p.drift_se, label="twin", fmt="o-", ms=4)
@@ -344,12 +331,11 @@ def figure4(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     ax.set(xlabel="alpha [deg] (72 = beta: symmetric teeth)", ylabel="-<v_y> [mm/s]",
            title="Fig 4: drift speed against tooth asymmetry (6.4 Hz, 7.5 mm)")
     ax.grid(True, alpha=0.25)
-    png = _save(fig, out / "fig4_drift_vs_alpha.png")
+    png = save(fig, out / "fig4_drift_vs_alpha.png")
     lines = ["## Fig 4: drift speed against alpha (A = 7.5 mm, f = 6.4 Hz)", "",
-             "| alpha [deg] | phi/phi_c | spheres | -<v_y> [mm/s] | ± se |",
-             "|---|---|---|---|---|",
-             *[f"| {p.values['channel.alpha_deg']:g} | {p.phi:.3g} | {p.spheres} | "
-               f"{_mm(p.drift)} | {_mm(p.drift_se)} |" for p in points], ""]
+             *table(("alpha [deg]", "phi/phi_c", "spheres", "-<v_y> [mm/s]", "± se"),
+                    ((f"{p.values['channel.alpha_deg']:g}", f"{p.phi:.3g}", p.spheres,
+                      _mm(p.drift), _mm(p.drift_se)) for p in points)), ""]
     return png, lines
 
 
@@ -361,7 +347,7 @@ def figure5(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     faces = [f for f in FACES if any(p.faces[f].count for p in by_face)]
     centres = 0.5 * (GAMMA_BINS[1:] + GAMMA_BINS[:-1])
     width = np.diff(GAMMA_BINS)
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2 if by_face else 1, figsize=(12, 4.8) if by_face else (6.4, 4.8))
     ax = axes[0] if by_face else axes
     for p in points:
@@ -390,26 +376,23 @@ def figure5(points: list[Point], out: Path) -> tuple[Path, list[str]]:
                  title="by the face the contact ended on")
         bars.grid(True, axis="y", alpha=0.25)
         bars.legend(fontsize=8)
-    png = _save(fig, out / "fig5_gamma_distribution.png")
+    png = save(fig, out / "fig5_gamma_distribution.png")
     lines = ["## Fig 5: post-collision angle gamma (A = 7.5 mm, f = 6.4 Hz)", "",
-             "| phi/phi_c | spheres | wall collisions | above 90 deg | ± se (seeds) | paper |",
-             "|---|---|---|---|---|---|"]
-    for p in points:
-        paper = min(PAPER_GAMMA_OVER_90.items(), key=lambda kv: abs(kv[0] - p.phi))[1]
-        lines.append(f"| {p.phi:.3g} | {p.spheres} | {int(p.gamma_counts.sum())} | "
-                     f"{100 * p.gamma_over_90:.1f} % | {100 * p.gamma_over_90_se:.1f} % | "
-                     f"{paper} |")
-    lines.append("")
+             *table(("phi/phi_c", "spheres", "wall collisions", "above 90 deg", "± se (seeds)",
+                     "paper"),
+                    ((f"{p.phi:.3g}", p.spheres, int(p.gamma_counts.sum()),
+                      f"{100 * p.gamma_over_90:.1f} %", f"{100 * p.gamma_over_90_se:.1f} %",
+                      min(PAPER_GAMMA_OVER_90.items(), key=lambda kv: abs(kv[0] - p.phi))[1])
+                     for p in points)), ""]
     if not by_face:
         return png, lines + ["- by face: this CSV has no per-face columns (it predates them); "
                              "rerun the fig5 sweep into a new CSV for them", ""]
     lines += ["By the face each contact ended on (" + FACE_DEFINITION + "):", "",
-              "| phi/phi_c | face | wall collisions | of all | above 90 deg | ± se (seeds) |",
-              "|---|---|---|---|---|---|"]
-    for p in by_face:
-        lines += [f"| {p.phi:.3g} | {f} | {p.faces[f].count} | "
-                  f"{100 * p.faces[f].fraction:.1f} % | {_pct(p.faces[f].over_90)} | "
-                  f"{_pct(p.faces[f].over_90_se)} |" for f in faces]
+              *table(("phi/phi_c", "face", "wall collisions", "of all", "above 90 deg",
+                      "± se (seeds)"),
+                     ((f"{p.phi:.3g}", f, p.faces[f].count, f"{100 * p.faces[f].fraction:.1f} %",
+                       _pct(p.faces[f].over_90), _pct(p.faces[f].over_90_se))
+                      for p in by_face for f in faces))]
     if len(by_face) < len(points):
         lines.append(f"- {len(points) - len(by_face)} fills lack the per-face columns")
     return png, lines + [""]
@@ -422,18 +405,17 @@ def _pct(x: float) -> str:
 def figure6(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     """Drift speed against amplitude for three fills, half the passage width marked."""
     fills = sorted({p.values["particles.fill"] for p in points})
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     lines = ["## Fig 6: drift speed against amplitude (f = 5 Hz)", "",
-             "| phi/phi_c | A [mm] | -<v_y> [mm/s] | ± se | runs done 4 laps |",
-             "|---|---|---|---|---|"]
+             *table(("phi/phi_c", "A [mm]", "-<v_y> [mm/s]", "± se", "runs done 4 laps"), ())]
     for fill in fills:
         series = sorted((p for p in points if p.values["particles.fill"] == fill),
                         key=lambda p: p.values["drive.amplitude"])
         _errorbar(ax, series, lambda p: 1e3 * p.values["drive.amplitude"], lambda p: p.drift,
                   lambda p: p.drift_se, label=f"phi/phi_c = {series[0].phi:.3g}", fmt="o-", ms=4)
-        lines += [f"| {p.phi:.3g} | {1e3 * p.values['drive.amplitude']:g} | {_mm(p.drift)} | "
-                  f"{_mm(p.drift_se)} | {p.complete}/{p.seeds} |" for p in series]
+        lines += [row((f"{p.phi:.3g}", f"{1e3 * p.values['drive.amplitude']:g}", _mm(p.drift),
+                       _mm(p.drift_se), f"{p.complete}/{p.seeds}")) for p in series]
         top = max(series, key=lambda p: p.drift)
         lines.append(f"| | maximum at **{1e3 * top.values['drive.amplitude']:g} mm** | | | |")
     half = 0.5 * points[0].passage_width * 1e3
@@ -445,41 +427,40 @@ def figure6(points: list[Point], out: Path) -> tuple[Path, list[str]]:
            title="Fig 6: drift speed against amplitude (5 Hz)")
     ax.grid(True, alpha=0.25)
     ax.legend(fontsize=8)
-    return _save(fig, out / "fig6_drift_vs_amplitude.png"), lines + [
+    return save(fig, out / "fig6_drift_vs_amplitude.png"), lines + [
         "", f"- half the passage width: {half:g} mm", ""]
 
 
 def figure7(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     """Drift speed against phi/phi_c for each wall shift d/L."""
     shifts = sorted({p.values["channel.shift"] for p in points})
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    table = {}
+    by_shift = {}
     for s in shifts:
         series = sorted((p for p in points if p.values["channel.shift"] == s), key=lambda p: p.phi)
         pos = [p for p in series if p.drift > 0]
         _errorbar(ax, pos, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
                   label=f"d/L = {s:g}", fmt="o-", ms=4)
-        table[s] = {p.values["particles.count"]: p for p in series}
+        by_shift[s] = {p.values["particles.count"]: p for p in series}
     ax.set(xscale="log", yscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
            title="Fig 7: shifted side walls (5 Hz, 7.5 mm)")
     _regimes(ax)
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=8)
-    png = _save(fig, out / "fig7_drift_vs_shift.png")
-    counts = sorted({c for t in table.values() for c in t})
+    png = save(fig, out / "fig7_drift_vs_shift.png")
+    counts = sorted({c for t in by_shift.values() for c in t})
     lines = ["## Fig 7: drift speed against wall shift d/L (A = 7.5 mm, f = 5 Hz)", "",
              "-<v_y> [mm/s] (± se) by sphere count and d/L; last column: d/L = "
              f"{shifts[-1]:g} over d/L = {shifts[0]:g}", "",
-             "| spheres | " + " | ".join(f"d/L = {s:g}" for s in shifts) + " | gain |",
-             "|---|" + "---|" * (len(shifts) + 1)]
+             *table(("spheres", *(f"d/L = {s:g}" for s in shifts), "gain"), ())]
     for c in counts:
-        cells = [f"{_mm(table[s][c].drift)} ± {_mm(table[s][c].drift_se)}" if c in table[s]
-                 else "" for s in shifts]
-        a, b = table[shifts[0]].get(c), table[shifts[-1]].get(c)
+        cells = [f"{_mm(by_shift[s][c].drift)} ± {_mm(by_shift[s][c].drift_se)}"
+                 if c in by_shift[s] else "" for s in shifts]
+        a, b = by_shift[shifts[0]].get(c), by_shift[shifts[-1]].get(c)
         gain = f"{b.drift / a.drift:.3g}" if a and b and a.drift > 0 else "n/a"
-        lines.append(f"| {c} | " + " | ".join(cells) + f" | {gain} |")
-    exps = [f"d/L = {s:g}: {_local_exponent(list(table[s].values()), 0.0, math.inf)}"
+        lines.append(row((c, *cells, gain)))
+    exps = [f"d/L = {s:g}: {_local_exponent(list(by_shift[s].values()), 0.0, math.inf)}"
             for s in shifts]
     return png, lines + ["", "- exponent of -<v_y> against phi/phi_c over all fills: "
                          + "; ".join(exps), ""]
@@ -487,51 +468,51 @@ def figure7(points: list[Point], out: Path) -> tuple[Path, list[str]]:
 
 def undamped(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     """Dilute drift with and without contact damping."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     lines = ["## Dilute regime without dissipation (A = 7.5 mm, f = 5 Hz, 300 s)", "",
-             "| spheres | phi/phi_c | damping | -<v_y> [mm/s] | ± se | wall collisions |",
-             "|---|---|---|---|---|---|"]
+             *table(("spheres", "phi/phi_c", "damping", "-<v_y> [mm/s]", "± se",
+                     "wall collisions"), ())]
     for damped in (True, False):
         series = sorted((p for p in points if (p.values["contacts.particle.gamma_n"] > 0)
                          == damped), key=lambda p: p.phi)
         _errorbar(ax, series, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
                   label="standard damping" if damped else "gamma_n = gamma_nw = 0 (e = 1)",
                   fmt="o-", ms=4)
-        lines += [f"| {p.spheres} | {p.phi:.3g} | {'standard' if damped else 'none'} | "
-                  f"{_mm(p.drift)} | {_mm(p.drift_se)} | {int(p.gamma_counts.sum())} |"
+        lines += [row((p.spheres, f"{p.phi:.3g}", "standard" if damped else "none",
+                       _mm(p.drift), _mm(p.drift_se), int(p.gamma_counts.sum())))
                   for p in series]
     ax.axhline(0, color="k", lw=0.6)
     ax.set(xscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
            title="Dilute drift with and without damping (5 Hz)")
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=8)
-    return _save(fig, out / "undamped_dilute.png"), lines + [""]
+    return save(fig, out / "undamped_dilute.png"), lines + [""]
 
 
 def calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     """Dilute drift against the sphere count for each calibrated passage width."""
     widths = sorted({p.values["channel.passage_width"] for p in points})
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     lines = ["## Table I read literally: the dilute drift in the two cells holding 21 spheres "
-             "(A = 7.5 mm, f = 5 Hz, 100-300 s)", "", "| w [mm] | h [mm] | spheres | -<v_y> [mm/s] | ± se | "
-             "wall collisions per sphere and second |", "|---|---|---|---|---|---|"]
+             "(A = 7.5 mm, f = 5 Hz, 100-300 s)", "",
+             *table(("w [mm]", "h [mm]", "spheres", "-<v_y> [mm/s]", "± se",
+                     "wall collisions per sphere and second"), ())]
     for w in widths:
         series = sorted((p for p in points if p.values["channel.passage_width"] == w),
                         key=lambda p: p.spheres)
         h = series[0].values["channel.depth"]
         _errorbar(ax, series, lambda p: p.spheres, lambda p: p.drift, lambda p: p.drift_se,
                   label=f"w = {w * 1e3:g} mm, h = {h * 1e3:g} mm", fmt="o-", ms=4)
-        lines += [f"| {w * 1e3:g} | {h * 1e3:g} | {p.spheres} | {_mm(p.drift)} | "
-                  f"{_mm(p.drift_se)} | {p.wall_rate:.3g} |"
-                  for p in series]
+        lines += [row((f"{w * 1e3:g}", f"{h * 1e3:g}", p.spheres, _mm(p.drift),
+                       _mm(p.drift_se), f"{p.wall_rate:.3g}")) for p in series]
     ax.axhline(0, color="k", lw=0.6)
     ax.set(xscale="log", xlabel="spheres in the 10-cell channel (210 = full)",
            ylabel="-<v_y> [mm/s]", title="Table I literally: dilute drift in two cells")
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=8)
-    return _save(fig, out / "calibrate_width.png"), lines + [""]
+    return save(fig, out / "calibrate_width.png"), lines + [""]
 
 
 def figure2_calibration(series: Mapping[str, list[Point]], out: Path) -> tuple[Path, list[str]]:
@@ -539,7 +520,7 @@ def figure2_calibration(series: Mapping[str, list[Point]], out: Path) -> tuple[P
     numbers against the wall restitution e_w: what the calibration rests on."""
     regimes = {label: Regimes.of(points) for label, points in series.items()}
     walls = sorted((_wall_e(label), label) for label in series if _wall_e(label) is not None)
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 4, figsize=(18, 4.4))
     for label, points in series.items():
         ax = axes[0] if _wall_e(label) is not None else axes[1]
@@ -571,19 +552,21 @@ def figure2_calibration(series: Mapping[str, list[Point]], out: Path) -> tuple[P
     for ax in axes[2:]:
         ax.grid(True, alpha=0.25)
         ax.legend(fontsize=7)
-    png = _save(fig, out / "fig2_calibration.png")
+    png = save(fig, out / "fig2_calibration.png")
     lines = ["## Calibration: Fig 2 for each candidate reading of Table I", "",
              "Dilute slope: exponent of -<v_y> against phi/phi_c below "
              f"{DILUTE_END}; cooperative exponent: {DILUTE_END} to {JAMMING_START} (paper: "
              f"flat, and {PAPER_EXPONENT[0]:g} ± {PAPER_EXPONENT[1]:g}).", "",
-             "| candidate | dilute slope | -<v_y> of 1 sphere [mm/s] | cooperative exponent | "
-             "maximum at phi/phi_c | -<v_y> at the maximum [mm/s] |", "|---|---|---|---|---|---|"]
+             *table(("candidate", "dilute slope", "-<v_y> of 1 sphere [mm/s]",
+                     "cooperative exponent", "maximum at phi/phi_c",
+                     "-<v_y> at the maximum [mm/s]"), ())]
     for label, points in series.items():
         x = regimes[label]
         one = min(points, key=lambda p: p.spheres)
-        lines.append(f"| {label} | {x.dilute_slope:.2f} ± {x.dilute_slope_se:.2f} | "
-                     f"{_mm(one.drift)} ± {_mm(one.drift_se)} | {x.exponent:.2f} ± "
-                     f"{x.exponent_se:.2f} | {x.max_phi:.3g} | {_mm(x.max_drift)} |")
+        lines.append(row((label, f"{x.dilute_slope:.2f} ± {x.dilute_slope_se:.2f}",
+                          f"{_mm(one.drift)} ± {_mm(one.drift_se)}",
+                          f"{x.exponent:.2f} ± {x.exponent_se:.2f}", f"{x.max_phi:.3g}",
+                          _mm(x.max_drift))))
     return png, lines + [""]
 
 
@@ -596,17 +579,17 @@ def _wall_e(label: str) -> float | None:
 def integrator_check(gear5: list[Point], verlet: list[Point]) -> list[str]:
     """The figures' fast integrator against the paper's, fill by fill (no plot)."""
     lines = ["## The figures' integrator (verlet, 2e-4 s) against the paper's (gear5, 1e-5 s)",
-             "", "| spheres | -<v_y> gear5 [mm/s] | verlet | difference / se | "
-             "collision duration gear5 [ms] | verlet |", "|---|---|---|---|---|---|"]
+             "", *table(("spheres", "-<v_y> gear5 [mm/s]", "verlet", "difference / se",
+                         "collision duration gear5 [ms]", "verlet"), ())]
     by = {p.values["particles.count"]: p for p in verlet}
     for g in sorted(gear5, key=lambda p: p.spheres):
         v = by.get(g.values["particles.count"])
         if v is None:
             continue
         z = (v.drift - g.drift) / math.hypot(v.drift_se, g.drift_se)
-        lines.append(f"| {g.spheres} | {_mm(g.drift)} ± {_mm(g.drift_se)} | {_mm(v.drift)} ± "
-                     f"{_mm(v.drift_se)} | {z:+.2f} | {g.contact_duration * 1e3:.4g} | "
-                     f"{v.contact_duration * 1e3:.4g} |")
+        lines.append(row((g.spheres, f"{_mm(g.drift)} ± {_mm(g.drift_se)}",
+                          f"{_mm(v.drift)} ± {_mm(v.drift_se)}", f"{z:+.2f}",
+                          f"{g.contact_duration * 1e3:.4g}", f"{v.contact_duration * 1e3:.4g}")))
     return lines + [""]
 
 

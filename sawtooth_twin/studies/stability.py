@@ -8,7 +8,7 @@ fresh spawned process that is killed after ``timeout`` wall seconds, and ends as
   sphere-sphere and sphere-wall overlap as a fraction of the diameter, the largest speed [m/s],
   whether the kinetic energy stayed finite, and the drift speed [m/s] over the second half;
 - ``refused``: the scene was refused before any step (``SceneError`` from the scene's checks,
-  or ``SimulationUnstable`` from ``stability.check_scene``), with its message;
+  or ``SimulationUnstable`` from ``limits.check_scene``), with its message;
 - ``diverged``: ``SimulationUnstable`` raised during the run by a run-time guard (NaN, overlap
   above 25 % of d, runaway speed), with the time and the particle;
 - ``hang``: no result within the timeout (the process is killed);
@@ -25,13 +25,21 @@ import math
 import multiprocessing
 import platform
 import time
-import traceback
-from unittest import mock
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
+import numba
 import numpy as np
+from tqdm import tqdm
+
+from ..engine.limits import check_scene, max_stable_dt
+from ..engine.proximity import closest_pair
+from ..engine.scene import Scene
+from ..engine.simulator import Simulator
+from .failures import failure
+from .markdown import table
+from .spec import apply_changes, scene_data
 
 OUTCOMES = ("ran", "refused", "diverged", "hang", "failed")
 SAMPLES = 50  # sanity samples per case (the wall distance costs ~0.1 ms per sphere)
@@ -49,7 +57,7 @@ class Case:
     expected: str = "ran"
     dt_factor: float | None = None
     note: str = ""
-    checked: bool = True  # False: skip stability.check_scene, to test the run-time guards alone
+    checked: bool = True  # False: skip limits.check_scene, to test the run-time guards alone
 
 
 @dataclass(frozen=True)
@@ -152,12 +160,8 @@ CASES: tuple[Case, ...] = (
 
 # ----------------------------------------------------------------------------- one case (child)
 
-def build_scene(case: Case, base: Mapping[str, Any]):
+def build_scene(case: Case, base: Mapping[str, Any]) -> Scene:
     """The case's Scene (raises SceneError like any scene)."""
-    from ..engine.scene import Scene
-    from ..engine.limits import max_stable_dt
-    from .sweep import apply_changes
-
     data = apply_changes(base, case.changes)
     if case.dt_factor is not None:
         data = apply_changes(data, {"integrator.dt": case.dt_factor
@@ -165,10 +169,8 @@ def build_scene(case: Case, base: Mapping[str, Any]):
     return Scene.from_dict(data)
 
 
-def _max_overlaps(sim) -> tuple[float, float]:
+def max_overlaps(sim) -> tuple[float, float]:
     """Largest sphere-sphere and sphere-wall overlap now, as fractions of the diameter."""
-    from ..engine.proximity import closest_pair
-
     d = sim.scene.particles.diameter
     pos = sim.positions
     close = closest_pair(pos, d, sim.geometry.period if sim.geometry is not None else None)
@@ -179,12 +181,15 @@ def _max_overlaps(sim) -> tuple[float, float]:
     return pair, wall
 
 
-def run_case(case: Case, base: Mapping[str, Any]) -> Result:
-    """Run one case in this process and classify it (never raises)."""
-    from ..engine import limits as stability
-    from ..errors import SceneError, SimulationUnstable
-    from ..engine.simulator import Simulator
+# the outcome of a case that ended early, by the kind of its failure (failures.KINDS)
+OUTCOME_OF = {"scene": "refused", "refused": "refused", "diverged": "diverged", "bug": "failed"}
 
+
+def run_case(case: Case, base: Mapping[str, Any], *,
+             make_simulator: Callable[..., Simulator] = Simulator) -> Result:
+    """Run one case in this process and classify it (never raises). ``make_simulator``
+    builds the run from (scene, check=...): the Simulator, or for a test one that fails the
+    way no guard should let it."""
     t0 = time.perf_counter()
     out = {"case": case.name, "asked": case.asked, "expected": case.expected, "note": case.note,
            "changes": json.dumps(dict(case.changes), default=repr)}
@@ -193,27 +198,19 @@ def run_case(case: Case, base: Mapping[str, Any]) -> Result:
         return Result(outcome=outcome, message=" ".join(str(message).split()),
                       wall_time=time.perf_counter() - t0, **out, **more)
 
-    sim = None
+    sim, started = None, False
     try:
-        try:
-            scene = build_scene(case, base)
-        except SceneError as exc:
-            return done("refused", f"SceneError: {exc}")
+        scene = build_scene(case, base)
         out.update(spheres=scene.particles.count, dt=scene.integrator.dt)
         if case.checked:
-            try:
-                stability.check_scene(scene)
-            except SimulationUnstable as exc:
-                return done("refused", f"SimulationUnstable: {exc}")
-            sim = Simulator(scene)
-        else:
-            with mock.patch.object(stability, "check_scene", lambda scene: None):
-                sim = Simulator(scene)
-        overlap_p, overlap_w, vmax, finite = *_max_overlaps(sim), 0.0, True
+            check_scene(scene)
+        started = True  # from here a SimulationUnstable is a run-time guard's
+        sim = make_simulator(scene, check=case.checked)
+        overlap_p, overlap_w, vmax, finite = *max_overlaps(sim), 0.0, True
         steps = round(case.duration / sim.dt)
         for k in range(1, SAMPLES + 1):
             sim.run((round(k * steps / SAMPLES) - sim.step_count) * sim.dt)
-            p, w = _max_overlaps(sim)
+            p, w = max_overlaps(sim)
             v = sim.velocities
             overlap_p, overlap_w = max(overlap_p, p), max(overlap_w, w)
             vmax = max(vmax, float(np.max(np.hypot(v[:, 0], v[:, 1]))))
@@ -230,12 +227,12 @@ def run_case(case: Case, base: Mapping[str, Any]) -> Result:
                            f"kinetic energy finite; drift {1e3 * drift.mean:.3g} "
                            f"+- {1e3 * drift.stderr:.2g} mm/s",
                     drift_speed=drift.mean, drift_stderr=drift.stderr, **summary)
-    except SimulationUnstable as exc:
-        return done("diverged", f"SimulationUnstable: {exc}", sim_time=exc.time)
-    except Exception as exc:  # a bug: say what and where
-        where = traceback.extract_tb(exc.__traceback__)[-1]
-        return done("failed", f"{type(exc).__name__}: {exc} ({Path(where.filename).name}:"
-                              f"{where.lineno})", sim_time=sim.time if sim is not None else None)
+    except Exception as exc:  # a failure, a bug included, is an outcome: the report goes on
+        f = failure(exc, started=started)
+        message = f.message if f.kind == "bug" else f"{f.error}: {f.message}"
+        more = {"sim_time": f.time} if f.kind == "diverged" else (
+            {"sim_time": sim.time} if f.kind == "bug" and sim is not None else {})
+        return done(OUTCOME_OF[f.kind], message, **more)
 
 
 def _child(conn, case: Case, base: Mapping[str, Any]) -> None:
@@ -274,12 +271,7 @@ def run_guarded(case: Case, base: Mapping[str, Any] | None = None, *,
 
 def standard_scene() -> dict:
     """The standard scene as a plain dict."""
-    import yaml
-
-    from ..resources import find_scene
-    from ..resources import YamlLoader as SceneLoader  # YAML 1.2 floats, as scene files are read
-
-    return yaml.load(find_scene("standard").read_text(), Loader=SceneLoader)
+    return scene_data("standard")
 
 
 # ----------------------------------------------------------------------------- the report
@@ -287,8 +279,6 @@ def standard_scene() -> dict:
 def run_report(cases: Sequence[Case] = CASES, *, timeout: float = 300.0,
                progress: bool = True) -> list[Result]:
     """Run every case, one guarded process at a time (so wall times do not compete)."""
-    from tqdm import tqdm
-
     base = standard_scene()
     results = []
     with tqdm(cases, unit="case", disable=not progress) as bar:
@@ -309,8 +299,6 @@ def _fmt(value: Any) -> str:
 def write_report(results: Sequence[Result], folder: str | Path, *, command: str,
                  wall_time: float) -> tuple[Path, Path]:
     """Write ``stability.csv`` (every field) and ``stability.md`` (the table) into ``folder``."""
-    import numba
-
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     csv_path, md_path = folder / "stability.csv", folder / "stability.md"
@@ -343,14 +331,11 @@ def write_report(results: Sequence[Result], folder: str | Path, *, command: str,
         + (f"different from expected: {', '.join(unexpected)}." if unexpected
            else "every case as expected."),
         "",
-        "| case | asked | expected | outcome | message | spheres | dt [s] | simulated [s] "
-        "| wall [s] |",
-        "|---|---|---|---|---|---|---|---|---|",
+        *table(("case", "asked", "expected", "outcome", "message", "spheres", "dt [s]",
+                "simulated [s]", "wall [s]"),
+               ((f"`{r.case}`", r.asked, r.expected, f"**{r.outcome}**",
+                 r.message + (f" *({r.note})*" if r.note else ""), _fmt(r.spheres), _fmt(r.dt),
+                 _fmt(r.sim_time), f"{r.wall_time:.1f}") for r in results)),
     ]
-    for r in results:
-        msg = r.message + (f" *({r.note})*" if r.note else "")
-        lines.append("| " + " | ".join(s.replace("|", "\\|") for s in (
-            f"`{r.case}`", r.asked, r.expected, f"**{r.outcome}**", msg, _fmt(r.spheres),
-            _fmt(r.dt), _fmt(r.sim_time), f"{r.wall_time:.1f}")) + " |")
     md_path.write_text("\n".join(lines) + "\n")
     return csv_path, md_path
