@@ -198,9 +198,9 @@ def write(rows: list[dict], *, cpu: str, subnormals_left: dict[str, int], comman
 
 
 def plot(rows: list[dict], cpu: str) -> None:
-    import matplotlib
+    import matplotlib  # heavy, and only the plot needs it
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # after the backend is chosen
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     for m, mark in (("gear5", "o-"), ("verlet", "s-")):
         pts = sorted((r["spheres"], r["ns_per_particle_step"]) for r in rows

@@ -164,9 +164,9 @@ def _markdown(results: list[dict], meta: dict) -> str:
 
 
 def _plot(results: list[dict], path: Path) -> None:
-    import matplotlib
+    import matplotlib  # heavy, and only the plot needs it
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # after the backend is chosen
     n = [r["spheres"] for r in results]
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
     for code, mark in zip(CODES, ("k^-", "o-", "s-")):
