@@ -80,7 +80,7 @@ def test_standard_cell_is_not_borderline():
 
 def test_sawtooth_deterministic(standard_sites):
     # a search from scratch, past both caches (memory and disk)
-    again = np.array(packing._swelling_search(replace(STANDARD, cells=1), R))
+    again = np.array(packing.swelling_search(replace(STANDARD, cells=1), R))
     assert again.shape == standard_sites.shape
     assert np.array_equal(again, standard_sites)
     # The caller gets a fresh array each time: modifying it does not touch the cache.
@@ -131,7 +131,7 @@ def test_straight_wide_channels_are_valid(width, length):
 def test_straight_deterministic():
     ch = StraightChannel(cells=1, width=30e-3, length=100e-3)
     a = packing.cell_packing(ch, R, clearance_fn(ch))
-    straight._rows.cache_clear()
+    straight.row_packing.cache_clear()
     b = packing.cell_packing(ch, R, clearance_fn(ch))
     assert np.array_equal(a, b)
 
@@ -152,27 +152,22 @@ def own_cache(tmp_path, monkeypatch):
     """A packing cache of this test's own (the machine's stays untouched), empty memory caches
     before and after."""
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
-    packing._swelling_packing.cache_clear()
+    packing.forget_packings()
     yield tmp_path
-    packing._swelling_packing.cache_clear()
+    packing.forget_packings()
 
 
-def test_packings_are_kept_on_disk_and_checked_when_read(own_cache, monkeypatch):
+def test_packings_are_kept_on_disk_and_checked_when_read(own_cache):
     first = packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL))
     files = list(packing.cache_dir().glob("*.npy"))
     assert len(files) == 1 and packing.cache_dir().is_relative_to(own_cache)
-    real_search = packing._swelling_search
-
-    def no_search(*args):
-        raise AssertionError("searched again")
-
-    monkeypatch.setattr(packing, "_swelling_search", no_search)
-    packing._swelling_packing.cache_clear()
+    packing.forget_packings()
     other_cells = replace(SMALL_CELL, cells=5)  # the key is the cell's shape, not the count
-    assert np.array_equal(packing.cell_packing(other_cells, R, clearance_fn(other_cells)), first)
+    # With a budget of no work at all a search would be refused: this packing is the disk's.
+    kept = packing.swelling_packing(other_cells, R, what="the small cell", advice="-", budget=0)
+    assert np.array_equal(kept, first)
 
     # A damaged file, or one whose sites are no valid packing, is searched again.
-    monkeypatch.setattr(packing, "_swelling_search", real_search)
     for damage in (b"not a numpy file", None):
         if damage is None:
             moved = first.copy()
@@ -180,20 +175,22 @@ def test_packings_are_kept_on_disk_and_checked_when_read(own_cache, monkeypatch)
             np.save(files[0], moved)
         else:
             files[0].write_bytes(damage)
-        packing._swelling_packing.cache_clear()
+        packing.forget_packings()
+        with pytest.raises(SceneError, match="work budget of 0 terms"):  # not read: searched
+            packing.swelling_packing(SMALL_CELL, R, what="the small cell", advice="-", budget=0)
         assert np.array_equal(packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL)),
                               first)
         assert np.array_equal(np.load(files[0]), first)  # and written again
 
 
-def test_a_cell_over_the_work_budget_is_refused_and_the_refusal_kept(own_cache, monkeypatch):
+def test_a_cell_over_the_work_budget_is_refused_and_the_refusal_kept(own_cache):
     """The budget counts work terms, not seconds: with a budget far below what this cell
     needs (about 1e7) the search stops early, the same way every time."""
-    monkeypatch.setattr(packing, "PACKING_BUDGET", 1e5)
-    with pytest.raises(SceneError, match=r"beta_deg 72.*work budget of 1e\+05 terms"):
-        packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL))
-    assert len(list(packing.cache_dir().glob("*.txt"))) == 1
-    packing._swelling_packing.cache_clear()
-    monkeypatch.setattr(packing, "_swelling_search", None)  # not called: the refusal is read
-    with pytest.raises(SceneError, match="work budget"):
-        packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL))
+    ask = {"what": "the small cell", "advice": "a larger budget", "budget": 1e5}
+    with pytest.raises(SceneError, match=r"the small cell.*work budget of 1e\+05 terms"):
+        packing.swelling_packing(SMALL_CELL, R, **ask)
+    (kept,) = packing.cache_dir().glob("*.txt")
+    kept.write_text(kept.read_text() + " (kept)")
+    packing.forget_packings()
+    with pytest.raises(SceneError, match=r"work budget.*\(kept\)"):  # read, not searched again
+        packing.swelling_packing(SMALL_CELL, R, **ask)

@@ -368,35 +368,49 @@ class _OverBudget(Exception):
     """The packing has spent PACKING_BUDGET."""
 
 
-def swelling_packing(ch: Channel, radius: float, *, what: str, advice: str) -> np.ndarray:
+def swelling_packing(ch: Channel, radius: float, *, what: str, advice: str,
+                     budget: float = PACKING_BUDGET) -> np.ndarray:
     """The densest packing [m] (read only) the swelling search finds for one cell of ``ch``
     (its number of cells plays no part), kept in memory and on disk (see :func:`cache_dir`):
     a big cell costs its search once per machine, and a refused one its budget. A cell over
-    PACKING_BUDGET raises SceneError, describing the cell as ``what`` and the way out as
-    ``advice``."""
-    sites, refusal = _swelling_packing(replace(ch, cells=1), float(radius), what, advice)
+    ``budget`` work terms raises SceneError, describing the cell as ``what`` and the way out
+    as ``advice``. A packing kept on disk is returned whatever the budget (the budget bounds
+    a search, and none is needed); a refusal is kept per budget."""
+    sites, refusal = _swelling_packing(replace(ch, cells=1), float(radius), what, advice,
+                                       float(budget))
     if refusal:
         raise SceneError(refusal)
     return sites
 
 
+def forget_packings() -> None:
+    """Drop the packings this process keeps in memory; the next one asked for is read from
+    disk (or searched)."""
+    _swelling_packing.cache_clear()
+
+
 @lru_cache(maxsize=64)
-def _swelling_packing(ch: Channel, radius: float, what: str, advice: str
+def _swelling_packing(ch: Channel, radius: float, what: str, advice: str, budget: float
                       ) -> tuple[np.ndarray | None, str]:
     """(sites, '') or (None, why it is refused) for one cell (cells = 1)."""
     path = cache_dir() / f"{_cache_key(ch, radius)}.npy"
-    cached = _load(path, ch, radius)
+    cached = _load(path, ch, radius, budget)
     if cached is not None:
         return cached
     try:
-        result = _swelling_search(ch, radius), ""
+        result = swelling_search(ch, radius, budget), ""
     except _OverBudget:
         result = None, (
             f"channel: packing one cell ({what}; cell length {ch.cell_length / radius:.3g} "
-            f"sphere radii) exceeds the packer's work budget of {PACKING_BUDGET:.3g} terms "
+            f"sphere radii) exceeds the packer's work budget of {budget:.3g} terms "
             f"(packing.PACKING_BUDGET); allowed: cells it settles within it ({advice})")
-    _store(path, result)
+    _store(path, result, budget)
     return result
+
+
+def _refusal_path(path: Path, budget: float) -> Path:
+    """Where the refusal of the cell stored at ``path`` under ``budget`` is kept."""
+    return path.with_name(f"{path.stem}.over-{budget:.6g}.txt")
 
 
 def cache_dir() -> Path:
@@ -419,10 +433,11 @@ def _cache_key(ch: Channel, radius: float) -> str:
     return hashlib.sha256(" ".join(values).encode()).hexdigest()[:32]
 
 
-def _load(path: Path, ch: Channel, radius: float) -> tuple[np.ndarray | None, str] | None:
+def _load(path: Path, ch: Channel, radius: float, budget: float
+          ) -> tuple[np.ndarray | None, str] | None:
     """A stored result, checked again (a damaged file is ignored), or None."""
     try:
-        refused = path.with_suffix(".txt")
+        refused = _refusal_path(path, budget)
         if refused.is_file():
             return None, refused.read_text()
         if not path.is_file():
@@ -440,7 +455,7 @@ def _load(path: Path, ch: Channel, radius: float) -> tuple[np.ndarray | None, st
     return sites, ""
 
 
-def _store(path: Path, result: tuple[np.ndarray | None, str]) -> None:
+def _store(path: Path, result: tuple[np.ndarray | None, str], budget: float) -> None:
     """Write atomically (concurrent workers may pack the same cell); a read-only cache is no
     error."""
     sites, refusal = result
@@ -449,7 +464,7 @@ def _store(path: Path, result: tuple[np.ndarray | None, str]) -> None:
         tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp")
         if sites is None:
             tmp.write_text(refusal)
-            os.replace(tmp, path.with_suffix(".txt"))
+            os.replace(tmp, _refusal_path(path, budget))
         else:
             with open(tmp, "wb") as fh:
                 np.save(fh, sites, allow_pickle=False)
@@ -458,9 +473,10 @@ def _store(path: Path, result: tuple[np.ndarray | None, str]) -> None:
         pass
 
 
-def _swelling_search(ch: Channel, radius: float) -> np.ndarray:
-    """The densest packing [m] the swelling search finds for one cell."""
-    cell = _Cell(ch, radius, budget=PACKING_BUDGET)
+def swelling_search(ch: Channel, radius: float, budget: float = PACKING_BUDGET) -> np.ndarray:
+    """The densest packing [m] the swelling search finds for one cell (cells = 1), searched
+    afresh (neither cache is read), within ``budget`` work terms (else _OverBudget)."""
+    cell = _Cell(ch, radius, budget=budget)
     if cell.L < 2.0:  # a sphere would overlap its own periodic image
         return np.zeros((0, 2))
     # Start below what the area allows (the sharp tooth corners waste room: dense cells reach

@@ -88,11 +88,11 @@ class StraightChannel(Channel):
 
     def packed_sites(self, radius: float) -> np.ndarray:
         """Hexagonal rows: the best of the two lattice orientations."""
-        return _rows(float(self.width), float(self.length), float(radius))
+        return row_packing(float(self.width), float(self.length), float(radius))
 
 
 @lru_cache(maxsize=64)
-def _rows(width: float, length: float, radius: float) -> np.ndarray:
+def row_packing(width: float, length: float, radius: float) -> np.ndarray:
     """Hexagonal rows [m] between flat walls at x = +-width/2 [m], periodic over ``length`` [m]:
     the best of rows along the axis and rows across it, each commensurate with the period."""
     span = width - 2.0 * radius  # room for the centres across the channel
