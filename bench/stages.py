@@ -20,9 +20,9 @@ import numba
 import numpy as np
 
 from sawtooth_twin import Simulator
-from sawtooth_twin.engine.kernels.jit import JIT_OPTIONS
 from sawtooth_twin.engine.kernels.cell_list import build_neighbours
 from sawtooth_twin.engine.kernels.integrators import correct_all, predict_all
+from sawtooth_twin.engine.kernels.jit import JIT_OPTIONS
 from sawtooth_twin.engine.kernels.pairs import pair_forces
 from sawtooth_twin.engine.kernels.step import accelerations, finish_step, predict_spins
 from sawtooth_twin.engine.kernels.walls import build_wall_items, wall_item_forces

@@ -7,8 +7,10 @@ other step and the slip settled near that level instead of reaching zero (minimu
 Sphere 9 of a 30-sphere, 2-cell scene in the first calibrated cell (w = 16 mm, h = 25.4 mm)
 with random rolling starts (rng seed 1); now every line should say "rolled: True"."""
 import numpy as np
+
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.studies.spec import apply_changes, scene_data
+
 R = 0.006
 base = apply_changes(scene_data("standard"), {"channel.cells": 2, "channel.passage_width": 0.016,
                                         "channel.depth": 0.0254, "particles.fill": None,

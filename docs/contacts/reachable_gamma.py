@@ -1,8 +1,10 @@
 # The gamma_n the restitution solver gives for Table I's k_n and the 6 mm steel sphere (docs/contacts/README.md).
 #   .venv/bin/python docs/contacts/reachable_gamma.py      (about 15 s)
 import math
-from sawtooth_twin.engine.restitution import damping_for_restitution, damping_scale, E_MIN, E_MAX
+
 from sawtooth_twin.engine.contact_reference import hertz_collision
+from sawtooth_twin.engine.restitution import E_MAX, E_MIN, damping_for_restitution, damping_scale
+
 R=0.006; rho=7870; m=rho*4/3*math.pi*R**3; d=2*R; k=1e4
 es = (E_MIN, 0.01, 0.1, 0.5, 0.9, 0.99, E_MAX)
 print("| kind | v [m/s] | gamma_scale [1/s] | " + " | ".join(f"gamma_n for e = {e:g}" for e in es) + " |")

@@ -9,7 +9,7 @@ import numpy as np
 
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.engine.observables import post_collision_angles
-from sawtooth_twin.studies.spec import apply_changes, load_spec
+from sawtooth_twin.studies.spec import load_spec
 
 LIMITS = (0.01, 0.015, 0.02, 0.03, 0.05)  # [s]
 WARMUP, DURATION = 10.0, 60.0  # [s]

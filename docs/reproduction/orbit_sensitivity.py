@@ -4,7 +4,6 @@
 """1. A lone sphere at rest (no initial_speed) in either cell, four seeds: its side-wall
 contacts in 600 s. 2. A lone sphere in the 16 mm cell (fig2_w16's scene, initial_speed 0.1 m/s)
 with one change at a time: its drift from 100 s to 300 s, four seeds."""
-import numpy as np
 
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.studies.spec import apply_changes, load_spec

@@ -11,8 +11,20 @@ import argparse
 import sys
 
 from ..errors import SceneError, SimulationUnstable
-from . import (accuracy, commander, contacts, demo, figures, node, recover, replay, simulate,
-               stability, sweep, verify)
+from . import (
+    accuracy,
+    commander,
+    contacts,
+    demo,
+    figures,
+    node,
+    recover,
+    replay,
+    simulate,
+    stability,
+    sweep,
+    verify,
+)
 
 SUBCOMMANDS = (simulate, replay, sweep, figures, contacts, stability, accuracy, node, commander,
                verify, recover, demo)

@@ -59,6 +59,8 @@ def rig_arguments(namespace: str) -> list[str]:
 
 def run_demo(*, scene: str, profile: str, duration: float, out: Path,
              namespace: str = "") -> int:
+    """Run the twin and a shaker commander over ROS 2 for ``duration`` [s], recording into ``out``,
+    then convert the recording for rerun; the exit status."""
     out.mkdir(parents=True, exist_ok=True)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     mcap = out / f"twin-{stamp}.mcap"

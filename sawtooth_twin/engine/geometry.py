@@ -50,14 +50,17 @@ class Walls:
 
     @property
     def seg_a(self) -> np.ndarray:
+        """(m, 2) [m] start point of every wall segment."""
         return self.arrays.seg_a
 
     @property
     def seg_e(self) -> np.ndarray:
+        """(m, 2) unit direction of every wall segment."""
         return self.arrays.seg_e
 
     @property
     def seg_len(self) -> np.ndarray:
+        """(m,) [m] length of every wall segment."""
         return self.arrays.seg_len
 
 
@@ -80,10 +83,12 @@ class ChannelGeometry:
 
     @property
     def max_per_cell(self) -> int:
+        """The most spheres one cell holds (its dense packing's count)."""
         return len(self.cell_sites)
 
     @property
     def capacity(self) -> int:
+        """The most spheres the whole channel holds."""
         return self.max_per_cell * self.cells
 
     def all_sites(self) -> np.ndarray:

@@ -52,6 +52,8 @@ def reference_speed(scene: Scene) -> float:
 
 
 def contact_scales(scene: Scene) -> list[ContactScale]:
+    """Every contact law of ``scene`` at its reference impact speed: the scales the time-step check
+    compares dt with."""
     p = scene.particles
     v = reference_speed(scene)
     laws = []

@@ -82,6 +82,7 @@ class NeighbourList:
 
     @property
     def pair_capacity(self) -> int:
+        """How many pairs the list has room for."""
         return int(self.pair_j.shape[0])
 
     @property
@@ -107,6 +108,7 @@ class NeighbourList:
                           self.builds)
 
     def copy(self) -> "NeighbourList":
+        """A deep copy (every array copied)."""
         return NeighbourList(**{f.name: getattr(self, f.name).copy() for f in fields(self)})
 
     def grown(self) -> "NeighbourList":

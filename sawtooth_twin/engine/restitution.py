@@ -8,7 +8,7 @@ The law is the engine's, F = sqrt(delta/d) (k_n delta + gamma_n m_eff delta_dot)
 Scaling: in units of the maximal compression and its time, the law has one parameter,
 x = gamma_n / gamma_scale with gamma_scale = (k_n / m_eff) (m_eff sqrt(d) / k_n)^(2/5) v^(-1/5)
 (Ramirez et al.'s damping parameter, PRE 60, 4465), so e = E(x) for every k_n, m_eff, d and v
-(checked to 1e-11 by tests/test_restitution.py). E falls strictly from 1 at x = 0
+(checked to 1e-11 by tests/engine/test_restitution.py). E falls strictly from 1 at x = 0
 (1 - 1.1534 x for small x) to 0 as x -> infinity, like 1.3104 x^(-5/3): the clamp does not keep
 e above 0, it makes the spheres part slowly (the contact lasts ~ gamma_n m_eff / k_n). So the
 law reaches every e in (0, 1]. The solve is done once per e (on E, in x) and cached; the

@@ -45,6 +45,7 @@ class Particles:
 
     @property
     def diameter(self) -> float:
+        """Sphere diameter [m]."""
         return 2.0 * self.radius
 
     @property
@@ -109,6 +110,7 @@ class Scene:
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> "Scene":
+        """The scene of a YAML file (SceneError naming the file for a bad one)."""
         path = Path(path)
         try:
             text = path.read_text()
@@ -124,6 +126,7 @@ class Scene:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "Scene":
+        """The scene of a plain dict (the YAML file's structure; SceneError for bad input)."""
         return _parse_scene(data)
 
     def with_changes(self, **blocks: Any) -> "Scene":

@@ -6,17 +6,22 @@ from typing import Callable
 
 import numpy as np
 
-from . import limits
 from ..errors import SceneError, SimulationUnstable
-from .integrators import INTEGRATORS
+from . import limits
 from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
+from .integrators import INTEGRATORS
 from .kernels import step as step_kernel
 from .kernels.base import slave_rolling_spins
 from .kernels.layout import NO_DRIVE, DriveTerms, EventBuffers, Params, WorkArrays
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION, NeighbourList
-from .observables import (Estimate, contact_durations, drift_velocity, mean_estimate,
-                          post_collision_angles)
+from .observables import (
+    Estimate,
+    contact_durations,
+    drift_velocity,
+    mean_estimate,
+    post_collision_angles,
+)
 from .plan import Plan
 from .scene import Drive, Scene
 from .state import State
@@ -191,14 +196,17 @@ class Simulator:
 
     @property
     def step_count(self) -> int:
+        """Steps taken since the start."""
         return int(self.state.step[0])
 
     @property
     def positions(self) -> np.ndarray:
+        """(n, 2) [m] sphere centres, y wrapped into the channel's period (a copy)."""
         return self.state.trans[0].copy()
 
     @property
     def unwrapped_positions(self) -> np.ndarray:
+        """(n, 2) [m] sphere centres with y counted across periods (a copy)."""
         pos = self.state.trans[0].copy()
         if self.geometry is not None:
             pos[:, 1] += self.state.image * self.geometry.period
@@ -206,6 +214,7 @@ class Simulator:
 
     @property
     def velocities(self) -> np.ndarray:
+        """(n, 2) [m/s] sphere velocities."""
         return self.state.trans[1] / self.dt
 
     def _spin_level(self, k: int) -> np.ndarray:
@@ -219,6 +228,7 @@ class Simulator:
 
     @property
     def spins(self) -> np.ndarray:
+        """(n, 2) [rad/s] sphere spins (w_x, w_y), a rolling sphere's written from its translation."""
         return self._spin_level(1) / self.dt
 
     @property
@@ -434,6 +444,8 @@ class Simulator:
         return contact_durations(ev[:, 1], ev[:, 2], self.dt)
 
     def mean_contact_duration(self, *, since: float = 0.0) -> Estimate:
+        """Mean duration [s] of the sphere-sphere contacts that began after ``since`` [s], with
+        its standard error."""
         return mean_estimate(self.contact_durations(since=since))
 
     def kinetic_energy(self) -> float:

@@ -54,6 +54,7 @@ class State:
                            self.slip_u, self.wall_since, self.wall_last)
 
     def copy(self) -> "State":
+        """A deep copy (every array copied)."""
         return State(**{f.name: getattr(self, f.name).copy() for f in fields(self)})
 
     def restore(self, other: "State") -> None:

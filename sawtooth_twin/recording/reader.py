@@ -280,6 +280,7 @@ class Recording:
                 channels[record.id] = record
 
     def close(self) -> None:
+        """Close the file (again: nothing)."""
         if self._file is not None:
             self._file.close()
             self._file = None

@@ -37,6 +37,7 @@ class StopRequest:
         self.closing = False
 
     def __call__(self, signum: int, frame) -> None:
+        """The signal handler: remember the first signal and start the shutdown."""
         if self.closing or self.signal is not None:
             return
         self.signal = signal.Signals(signum)

@@ -70,6 +70,8 @@ class Param:
     read_only: bool = False
 
     def descriptor(self, name: str) -> ParameterDescriptor:
+        """The ParameterDescriptor of parameter ``name``: its description, and its range if it has
+        one."""
         d = ParameterDescriptor(name=name, description=self.description,
                                 read_only=self.read_only)
         if self.lo is not None:
@@ -231,6 +233,7 @@ class TwinNode(Node):
         self._record(pub.topic_name, msg, stamp_ns)
 
     def close_recording(self) -> None:
+        """Close the MCAP recording, if one is open, and log where it is."""
         if self.recorder is not None and not self.recorder.closed:
             self.recorder.close()
             self.get_logger().info(f"recording closed: {self.recorder.path} "

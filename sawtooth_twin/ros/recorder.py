@@ -39,16 +39,21 @@ import sys
 import threading
 import time
 from functools import lru_cache
+from importlib.metadata import version
 from pathlib import Path
 from typing import Sequence
 
 import yaml
-from importlib.metadata import version
 from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
 from rclpy.duration import Duration
 from rclpy.exceptions import InvalidTopicNameException
-from rclpy.qos import (QoSDurabilityPolicy, QoSHistoryPolicy, QoSLivelinessPolicy, QoSProfile,
-                       QoSReliabilityPolicy)
+from rclpy.qos import (
+    QoSDurabilityPolicy,
+    QoSHistoryPolicy,
+    QoSLivelinessPolicy,
+    QoSProfile,
+    QoSReliabilityPolicy,
+)
 from rclpy.serialization import serialize_message
 from rclpy.validate_full_topic_name import validate_full_topic_name
 
@@ -93,8 +98,7 @@ def _share_dirs(package: str) -> list[Path]:
     AMENT_PREFIX_PATH)."""
     dirs = []
     if os.environ.get("AMENT_PREFIX_PATH"):  # optional: an ament install has the index
-        from ament_index_python.packages import (PackageNotFoundError,
-                                                 get_package_share_directory)
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
         try:
             dirs.append(Path(get_package_share_directory(package)))
         except PackageNotFoundError:

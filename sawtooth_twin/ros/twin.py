@@ -20,6 +20,7 @@ from ..engine.simulator import Simulator
 from ..errors import SceneError, SimulationUnstable
 from .commands import COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, checked_value
 
+
 @dataclass(frozen=True)
 class Frame:
     """What the twin publishes at the end of a frame.
@@ -88,6 +89,7 @@ class Twin:
         self._frame = 0
 
     def set_drift_window(self, seconds: float) -> None:
+        """Set the drift speed's averaging window [s] (CommandRejected outside WINDOW_RANGE)."""
         self.drift_window = checked_value("drift_window", seconds, *WINDOW_RANGE)
 
     def command(self, name: str, value: object) -> Drive:

@@ -3,7 +3,7 @@
 For each contact kind of the scene (sphere-sphere with m_eff = m/2, sphere-wall with m_eff = m)
 the restitution coefficient e and the contact duration at approach speeds of 0.02-1 m/s, from
 the scipy reference of the clamped law (``contact_reference.hertz_collision``; the engine
-matches it to 1e-4 in e at dt = 1e-5 s, tests/test_collisions.py). This is the table a lab
+matches it to 1e-4 in e at dt = 1e-5 s, tests/engine/test_collisions.py). This is the table a lab
 compares with its own rig's measured e(v).
 """
 from __future__ import annotations

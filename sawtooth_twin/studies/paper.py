@@ -53,6 +53,7 @@ class Run:
     observed: float
 
     def number(self, column: str) -> float:
+        """The CSV cell ``column`` as a float (nan when empty)."""
         text = self.row.get(column, "")
         return float(text) if text not in ("", None) else math.nan
 
@@ -250,6 +251,7 @@ class Regimes:
 
     @classmethod
     def of(cls, points: Sequence[Point]) -> "Regimes":
+        """The regimes of a fill series."""
         d, d_se = line_fit(points, 0.0, DILUTE_END)
         b, b_se = line_fit(points, DILUTE_END, JAMMING_START)
         wd, wd_se, _ = fit_drift(points, 0.0, DILUTE_END)

@@ -109,6 +109,7 @@ class RunLength:
     check_every: float = 1.0
 
     def as_dict(self) -> dict:
+        """The run length as the spec file writes it."""
         if self.laps is None:
             return {"duration": self.duration, "warmup": self.warmup}
         return {"laps": self.laps, "max_duration": self.max_duration, "warmup": self.warmup,
@@ -139,6 +140,7 @@ class SweepSpec:
 
     @property
     def swept_keys(self) -> list[str]:
+        """The dotted scene keys the spec varies, in its order."""
         return [key for group in self.axes for key, _ in group]
 
     @property

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import csv
 import time
-from contextlib import closing
 from collections.abc import Mapping
+from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any

@@ -8,6 +8,7 @@ import math
 
 from .jit import inline_kernel, kernel
 
+
 @inline_kernel
 def kondic_friction(fox, foy, sx, sy, rolling, ux, uy, mu_s_mg, mu_d_mg, hold):
     """Friction force of the plate on one sphere.

@@ -3,8 +3,8 @@ import math
 
 import numpy as np
 
-from .jit import kernel
 from .contact import minimum_image
+from .jit import kernel
 
 
 @kernel

@@ -2,8 +2,8 @@
 array."""
 import math
 
-from .jit import inline_kernel
 from .contact import hertz_force, minimum_image
+from .jit import inline_kernel
 
 
 @inline_kernel

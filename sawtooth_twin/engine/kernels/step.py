@@ -6,11 +6,11 @@ neighbour-list rebuild. It stops early with a status the Python wrapper acts on.
 """
 import math
 
-from .jit import inline_kernel, kernel
 from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
 from .cell_list import build_neighbours
 from .fpenv import FLUSH, FTZ_DAZ, read_mxcsr, write_mxcsr
 from .integrators import correct, correct_all, predict, predict_all
+from .jit import inline_kernel, kernel
 from .pairs import pair_forces
 from .walls import build_wall_items, wall_item_forces
 

@@ -3,8 +3,8 @@ and y bin."""
 import math
 from collections import namedtuple
 
-from .jit import inline_kernel
 from .contact import hertz_force
+from .jit import inline_kernel
 
 WallArrays = namedtuple("WallArrays", [
     "seg_a", "seg_e", "seg_n", "seg_len", "vert_p", "vert_e1", "vert_e2",

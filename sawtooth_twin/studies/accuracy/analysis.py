@@ -11,10 +11,28 @@ import numpy as np
 
 from ...engine.integrators import METHODS
 from ...engine.scene import Scene
-from .cases import (DRIFT, RESOLVED_SIGMAS, TOLERANCE, TRAJECTORY, CollisionCase, CollisionTask,
-                    DriftSetup, DriftTask, TrajectorySetup, TrajectoryTask, checkpoint_dt,
-                    collision_cases, collision_limit, drift_dts, dt_range, fmt_dt, scene_limit,
-                    standard_scene, trajectory_scene, with_integrator)
+from .cases import (
+    DRIFT,
+    RESOLVED_SIGMAS,
+    TOLERANCE,
+    TRAJECTORY,
+    CollisionCase,
+    CollisionTask,
+    DriftSetup,
+    DriftTask,
+    TrajectorySetup,
+    TrajectoryTask,
+    checkpoint_dt,
+    collision_cases,
+    collision_limit,
+    drift_dts,
+    dt_range,
+    fmt_dt,
+    scene_limit,
+    standard_scene,
+    trajectory_scene,
+    with_integrator,
+)
 
 # The cheapest integrator and dt that keep the standard scene's drift speed within 2 % of the
 # reference (as far as the study can resolve it): docs/accuracy/accuracy.md, "Conclusion"

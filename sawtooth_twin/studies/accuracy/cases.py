@@ -93,6 +93,7 @@ def dt_range(top: float, n: int = N_DTS, bottom: float = MIN_DT) -> list[float]:
 
 
 def fmt_dt(dt: float) -> str:
+    """A time step [s] as text (3 significant digits)."""
     return f"{dt:.3g}"
 
 
@@ -113,6 +114,7 @@ class CollisionCase:
 
     @property
     def label(self) -> str:
+        """Shown beside the progress bar."""
         return f"{self.kind} at {self.speed:g} m/s"
 
     def reference(self) -> tuple[float, float]:
@@ -182,9 +184,11 @@ class CollisionTask:
 
     @property
     def label(self) -> str:
+        """Shown beside the progress bar."""
         return f"a {self.method} {fmt_dt(self.dt)}"
 
     def cost(self) -> float:
+        """Particle-steps this task plans (its share of the progress bar)."""
         return sum(len(c.scene["particles"]["positions"]) * c.duration / self.dt
                    for c in self.cases)
 
@@ -260,9 +264,11 @@ class TrajectoryTask:
 
     @property
     def label(self) -> str:
+        """Shown beside the progress bar."""
         return f"b {self.method} {fmt_dt(self.dt)}"
 
     def cost(self) -> float:
+        """Particle-steps this task plans (its share of the progress bar)."""
         return self.setup.count * self.setup.duration / self.dt
 
     def run(self) -> dict:
@@ -300,14 +306,17 @@ class DriftTask:
 
     @property
     def label(self) -> str:
+        """Shown beside the progress bar."""
         return f"c {self.method} {fmt_dt(self.dt)} seed {self.seed}"
 
     spheres: int = 1
 
     def cost(self) -> float:
+        """Particle-steps this task plans (its share of the progress bar)."""
         return self.spheres * self.duration / self.dt
 
     def run(self) -> dict:
+        """Run the task (in a Dask worker); its result."""
         scene = {**with_integrator(self.scene, self.method, self.dt), "seed": self.seed}
         length = RunLength(duration=self.duration, warmup=self.warmup)
         task = RunTask(run_id(scene, length), (("integrator.method", self.method),

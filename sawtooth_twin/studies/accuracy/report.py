@@ -18,8 +18,15 @@ from ...engine.integrators import METHODS
 from ..markdown import table
 from ..store import csv_cell
 from .analysis import Conclusion, Row, conclude, run_spread, seed_correlation
-from .cases import (COLLISION_SPEEDS, DRIFT, RESOLVED_SIGMAS, TRAJECTORY, DriftSetup,
-                    TrajectorySetup, fmt_dt)
+from .cases import (
+    COLLISION_SPEEDS,
+    DRIFT,
+    RESOLVED_SIGMAS,
+    TRAJECTORY,
+    DriftSetup,
+    TrajectorySetup,
+    fmt_dt,
+)
 from .plot import write_plot
 
 # ----------------------------------------------------------------------------- the report
