@@ -11,8 +11,12 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from sawtooth_twin.engine.contact_reference import (ATOL, RTOL, hertz_collision,  # noqa: F401
-                                             undamped_hertz_duration)
+from sawtooth_twin.engine.contact_reference import (  # noqa: F401
+    ATOL,
+    RTOL,
+    hertz_collision,
+    undamped_hertz_duration,
+)
 
 
 def ramirez_restitution_first_order(v: float, *, k_n: float, gamma_n: float, m_eff: float,

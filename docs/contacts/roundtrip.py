@@ -1,9 +1,12 @@
 # The restitution round trip: e given -> gamma_n solved -> the engine's own head-on collision (the set-up
-# of tests/test_collisions.py) at dt = 1e-5 s, both integrators (docs/contacts/README.md).
+# of tests/engine/test_collisions.py) at dt = 1e-5 s, both integrators (docs/contacts/README.md).
 #   .venv/bin/python docs/contacts/roundtrip.py      (about 2 minutes with a cold numba cache)
-import sys; sys.path.insert(0, "tests")  # the collision set-up of the tests
-from test_collisions import sphere_sphere, sphere_wall
-from conftest import TABLE_I
+import sys
+
+sys.path.insert(0, ".")  # the repository root: the collision set-up of the tests
+from tests.engine.test_collisions import sphere_sphere, sphere_wall  # noqa: E402
+from tests.support import TABLE_I  # noqa: E402
+
 cases = [("sphere-sphere", 0.9, 0.1), ("sphere-sphere", 0.3, 0.4), ("sphere-wall", 0.65, 0.1), ("sphere-wall", 0.15, 0.02),
          ("sphere-sphere", 0.5, 1.0), ("sphere-wall", 0.95, 0.05)]
 print("| kind | e given | at_speed [m/s] | method | e measured | relative error |")

@@ -9,25 +9,31 @@ import csv
 import dataclasses
 import math
 import shutil
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from bench.lammps import run as bench_run
+from bench.lammps.analysis import (
+    Snapshot,
+    contact_codes,
+    pair_row,
+    parse_lammps_log,
+    read_lammps_dump,
+)
+from bench.lammps.engine_side import engine_snapshots
+from bench.lammps.lammps_side import run_lammps
+from bench.lammps.workload import Workload
+from sawtooth_twin.engine.kernels.contact import hertz_force
 
-from bench.lammps import run as bench_run  # noqa: E402
-from bench.lammps.analysis import (Snapshot, contact_codes, pair_row,  # noqa: E402
-                                   parse_lammps_log, read_lammps_dump)
-from bench.lammps.engine_side import engine_snapshots  # noqa: E402
-from bench.lammps.lammps_side import run_lammps  # noqa: E402
-from bench.lammps.workload import Workload  # noqa: E402
-from sawtooth_twin.engine.kernels.contact import hertz_force  # noqa: E402
-
-needs_lmp = pytest.mark.skipif(
+no_lmp = pytest.mark.skipif(
     shutil.which("lmp") is None,
     reason="LAMMPS is not installed (no `lmp` on PATH; Debian: apt-get install lammps)")
+
+
+def needs_lmp(test):
+    """Runs LAMMPS: marked ``lammps``, skipped without it."""
+    return pytest.mark.lammps(no_lmp(test))
 
 # Four spheres, 0.1 s: 0 and 1 collide head-on (a damped pair contact), 2 and 3 only meet the
 # walls and feel the drive (undamped, deterministic in both codes).

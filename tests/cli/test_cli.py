@@ -6,8 +6,7 @@ import sys
 import pytest
 
 from sawtooth_twin.cli import main
-
-from conftest import ROOT
+from tests.support import ROOT
 
 
 def test_simulate_prints_observables(capsys):

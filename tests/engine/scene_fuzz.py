@@ -1,5 +1,5 @@
 """Seeded fuzz of the scene loader: mutations of the standard scene, each built and run a few
-steps, or refused. Run by ``tests/test_scene_fuzz.py`` as a child process under a memory limit
+steps, or refused. Run by ``tests/engine/test_scene_fuzz.py`` as a child process under a memory limit
 (RLIMIT_AS), so that a regression that allocates without bound fails this process with a
 MemoryError instead of taking the machine down.
 
@@ -16,7 +16,7 @@ or SimulationUnstable from the up-front time-step check. ``diverged``: a guard c
 (the state is then restored: it must be finite). ``FAIL``: anything else (another exception, a
 non-finite state, no answer within HANG_SECONDS). The last line is {"summary": counts}.
 
-    python tests/scene_fuzz.py --seed 11 --combos 200 [--memory-gb 3]
+    python tests/engine/scene_fuzz.py --seed 11 --combos 200 [--memory-gb 3]
 """
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ import sys
 import traceback
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 DELETE = "<delete>"
 VALUES = (0, -1, math.nan, math.inf, -math.inf, "x", [1, 2], 1e30, 1e308, 10 ** 30, 2.5, None,
           True, {"a": 1}, DELETE)

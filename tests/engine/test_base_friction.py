@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-
-from conftest import MASS, R, TABLE_I, scene_dict
-from reference import kondic_sphere, slip_to_rolling
+from tests.reference import kondic_sphere, slip_to_rolling
+from tests.support import MASS, TABLE_I, R, scene_dict
 
 G = 9.81
 BASE = {"mu_s": TABLE_I["mu_s"], "mu_d": TABLE_I["mu_d"], "gravity": G}

@@ -7,9 +7,12 @@ import pytest
 
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.resources import load_yaml
-
-from conftest import MASS, ROOT, R, TABLE_I, scene_dict
-from reference import hertz_collision, ramirez_restitution_first_order, undamped_hertz_duration
+from tests.reference import (
+    hertz_collision,
+    ramirez_restitution_first_order,
+    undamped_hertz_duration,
+)
+from tests.support import MASS, ROOT, TABLE_I, R, scene_dict
 
 SPEEDS = (0.05, 0.2, 0.5, 1.0)
 D = 2 * R

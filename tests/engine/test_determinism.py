@@ -2,8 +2,7 @@
 import numpy as np
 
 from sawtooth_twin import Scene, Simulator
-
-from conftest import scene_dict
+from tests.support import scene_dict
 
 
 def standard_like(seed, method="gear5"):

@@ -5,11 +5,10 @@ import numba
 import numpy as np
 import pytest
 
+from sawtooth_twin.engine.channels import SawtoothChannel, StraightChannel
 from sawtooth_twin.engine.geometry import channel_geometry, wall_list_reach
 from sawtooth_twin.engine.kernels.walls import build_wall_items, wall_item_forces
-from sawtooth_twin.engine.channels import SawtoothChannel, StraightChannel
-
-from conftest import R
+from tests.support import R
 
 K, GM, INV_D = 1e4, 0.0, 1 / (2 * R)
 REACH = wall_list_reach(R)

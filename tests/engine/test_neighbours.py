@@ -6,8 +6,7 @@ import pytest
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.engine.kernels.cell_list import build_neighbours
 from sawtooth_twin.engine.neighbours import NeighbourList
-
-from conftest import R, scene_dict
+from tests.support import R, scene_dict
 
 
 def brute_force_pairs(pos, cutoff, period):

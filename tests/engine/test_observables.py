@@ -5,10 +5,13 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.engine.observables import (contact_durations, drift_velocity, mean_estimate,
-                                       post_collision_angles)
-
-from conftest import ROOT
+from sawtooth_twin.engine.observables import (
+    contact_durations,
+    drift_velocity,
+    mean_estimate,
+    post_collision_angles,
+)
+from tests.support import ROOT
 
 
 def test_drift_velocity_recovers_slope_and_honest_error(rng):

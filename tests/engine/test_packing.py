@@ -13,12 +13,16 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import SceneError
-from sawtooth_twin.engine.channels import packing, straight
+from sawtooth_twin.engine.channels import (
+    Channel,
+    SawtoothChannel,
+    StraightChannel,
+    packing,
+    straight,
+)
 from sawtooth_twin.engine.geometry import build_walls, wall_clearance
-from sawtooth_twin.engine.channels import Channel, SawtoothChannel, StraightChannel
 from sawtooth_twin.engine.scene import Scene
-
-from conftest import ROOT
+from tests.support import ROOT
 
 R = 6e-3  # [m] the paper's spheres
 ROUND_OFF = 1e-12  # relative: exact lattice contacts are valid

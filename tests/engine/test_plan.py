@@ -8,8 +8,7 @@ from sawtooth_twin import Scene
 from sawtooth_twin.engine.kernels.step import make_step_kernel
 from sawtooth_twin.engine.plan import Plan
 from sawtooth_twin.engine.simulator import Simulator
-
-from conftest import scene_dict
+from tests.support import scene_dict
 
 FULL = scene_dict(
     particles={"fill": 0.5},

@@ -8,11 +8,18 @@ import pytest
 
 from sawtooth_twin import Scene, SceneError
 from sawtooth_twin.engine.contact_reference import hertz_collision
-from sawtooth_twin.engine.restitution import (E_MAX, E_MIN, LARGE_X_COEFF, SMALL_X_SLOPE, X_BRACKET,
-                                       damping_for_restitution, damping_scale, restitution_of)
+from sawtooth_twin.engine.restitution import (
+    E_MAX,
+    E_MIN,
+    LARGE_X_COEFF,
+    SMALL_X_SLOPE,
+    X_BRACKET,
+    damping_for_restitution,
+    damping_scale,
+    restitution_of,
+)
 from sawtooth_twin.engine.scene import Particles
-
-from conftest import MASS, R, RHO, TABLE_I, scene_dict
+from tests.support import MASS, RHO, TABLE_I, R, scene_dict
 
 D = 2 * R
 TWO = {"positions": [[0.0, 0.0], [0.1, 0.0]]}

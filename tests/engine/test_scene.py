@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, SceneError, Simulator
-
-from conftest import ROOT, R, scene_dict
+from tests.support import ROOT, R, scene_dict
 
 CONTACTS = {"particle": {"k_n": 1e4, "gamma_n": 5e3}, "wall": {"k_n": 1e4, "gamma_n": 1.3e4}}
 CHANNEL = {"shape": "sawtooth", "cells": 2, "passage_width": 0.016, "depth": 0.0254}

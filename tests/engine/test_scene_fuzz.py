@@ -1,4 +1,4 @@
-"""Seeded fuzz of the scene loader (tests/scene_fuzz.py): several hundred mutations of the
+"""Seeded fuzz of the scene loader (tests/engine/scene_fuzz.py): several hundred mutations of the
 standard scene, each built and run a few steps or refused with a clear error. The fuzz runs in
 a child process with its address space limited (RLIMIT_AS), so a scene that allocates without
 bound fails the test instead of taking the machine down."""
@@ -9,7 +9,7 @@ import re
 import subprocess
 import sys
 
-from conftest import ROOT
+from tests.support import ROOT
 
 MEMORY_GB = 3
 # What a clear refusal says besides the key: what is allowed, or what is missing or needed.
@@ -28,7 +28,7 @@ def names_a_mutated_key(result: dict) -> bool:
 
 def test_mutated_standard_scenes_run_or_are_refused_clearly():
     proc = subprocess.run(
-        [sys.executable, "tests/scene_fuzz.py", "--seed", "11", "--combos", "200",
+        [sys.executable, "tests/engine/scene_fuzz.py", "--seed", "11", "--combos", "200",
          "--memory-gb", str(MEMORY_GB)],
         cwd=ROOT, capture_output=True, text=True, timeout=3600)
     lines = [json.loads(line) for line in proc.stdout.splitlines() if line.startswith("{")]

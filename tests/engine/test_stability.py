@@ -4,10 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from sawtooth_twin import Scene, SceneError, Simulator, SimulationUnstable
+from sawtooth_twin import Scene, SceneError, SimulationUnstable, Simulator
 from sawtooth_twin.engine.limits import MAX_OVERLAP_FRACTION, max_stable_dt
-
-from conftest import R, scene_dict
+from tests.support import scene_dict
 
 TWO = {"positions": [[-0.007, 0.0], [0.007, 0.0]], "velocities": [[0.5, 0.0], [-0.5, 0.0]]}
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.resources import find_scene
 from sawtooth_twin.engine.state import subnormal_count
+from sawtooth_twin.resources import find_scene
 
 
 def standard(method: str, **changes) -> Scene:

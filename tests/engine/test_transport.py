@@ -4,8 +4,7 @@ import dataclasses
 import pytest
 
 from sawtooth_twin import Scene, Simulator
-
-from conftest import ROOT
+from tests.support import ROOT
 
 
 @pytest.mark.slow

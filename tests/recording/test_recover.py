@@ -19,8 +19,9 @@ from mcap_ros2.decoder import DecoderFactory
 from sawtooth_twin.cli import main
 from sawtooth_twin.recording.reader import CompleteRecords
 from sawtooth_twin.recording.verify import reproduce
+from tests.support import ROOT
 
-from conftest import ROOT
+pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
 
 
 def cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:

@@ -27,11 +27,12 @@ from std_srvs.srv import SetBool, Trigger
 from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
+from sawtooth_twin.recording.verify import reproduce
 from sawtooth_twin.ros import interface as qos
 from sawtooth_twin.ros.node import TwinNode
-from sawtooth_twin.recording.verify import reproduce
+from tests.support import ROOT
 
-from conftest import ROOT
+pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
 
 
 @pytest.fixture(scope="module")

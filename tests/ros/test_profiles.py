@@ -1,8 +1,8 @@
 """Drive profiles of the shaker commander: the shipped files and every refusal."""
 import pytest
 
-from sawtooth_twin.ros.profiles import Command, ProfileError, load_profile, parse_profile
 from sawtooth_twin.resources import find_profile
+from sawtooth_twin.ros.profiles import Command, ProfileError, load_profile, parse_profile
 
 
 def test_shipped_profiles():

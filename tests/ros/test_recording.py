@@ -25,8 +25,13 @@ from mcap.reader import make_reader
 from mcap.records import Message
 from mcap.stream_reader import StreamReader
 from rclpy.duration import Duration, Infinite
-from rclpy.qos import (QoSDurabilityPolicy, QoSHistoryPolicy, QoSLivelinessPolicy, QoSProfile,
-                       QoSReliabilityPolicy)
+from rclpy.qos import (
+    QoSDurabilityPolicy,
+    QoSHistoryPolicy,
+    QoSLivelinessPolicy,
+    QoSProfile,
+    QoSReliabilityPolicy,
+)
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
@@ -35,8 +40,9 @@ from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
 from sawtooth_twin.ros.recorder import McapRecorder, message_definition, qos_metadata, type_hash
+from tests.support import ROOT
 
-from conftest import ROOT
+pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
 
 with warnings.catch_warnings():  # the module warns that it is deprecated, on import
     warnings.simplefilter("ignore", DeprecationWarning)

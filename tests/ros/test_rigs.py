@@ -37,8 +37,9 @@ from std_srvs.srv import SetBool
 
 import msg_adapters as ma
 from sawtooth_twin.ros import interface as qos
+from tests.support import ROOT
 
-from conftest import ROOT
+pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
 
 RIGS = ("rig1", "rig2")
 TIMEOUT = 120.0  # [s wall] generous: the machine is shared

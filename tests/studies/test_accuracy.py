@@ -12,15 +12,14 @@ from dataclasses import fields
 import numpy as np
 import pytest
 
-from sawtooth_twin import Scene, Simulator, SimulationUnstable
+from sawtooth_twin import Scene, SimulationUnstable, Simulator
 from sawtooth_twin.cli import main
 from sawtooth_twin.engine.integrators import METHODS
 from sawtooth_twin.studies.accuracy import analysis, cases, report
 from sawtooth_twin.studies.accuracy.run import run_studies
 from sawtooth_twin.studies.spec import apply_changes
-
-from conftest import MASS, R, TABLE_I
-from reference import undamped_hertz_duration
+from tests.reference import undamped_hertz_duration
+from tests.support import MASS, TABLE_I, R
 
 DTS = {"gear5": [1e-6, 1.6e-5], "verlet": [1e-6, 1.6e-5]}
 
@@ -233,6 +232,7 @@ def test_report_files_read_back(tmp_path):
 
 # ----------------------------------------------------------------------------- the commands
 
+@pytest.mark.dask
 def test_sweep_fast_runs_the_concluded_integrator(tmp_path):
     import yaml
 
@@ -269,7 +269,7 @@ def test_accuracy_command_refuses_bad_budgets(capsys):
 
 def test_fast_integrator_is_the_committed_conclusion():
     """FAST_INTEGRATOR must follow docs/accuracy when the study is rerun."""
-    from conftest import ROOT
+    from tests.support import ROOT
 
     path = ROOT / "docs" / "accuracy" / "accuracy.csv"
     if not path.exists():

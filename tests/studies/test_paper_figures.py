@@ -15,8 +15,7 @@ from sawtooth_twin.studies import paper
 from sawtooth_twin.studies.protocol import run_one
 from sawtooth_twin.studies.spec import load_spec
 from sawtooth_twin.studies.store import csv_cell
-
-from conftest import ROOT, scene_dict
+from tests.support import ROOT, scene_dict
 
 SMALL = scene_dict(particles={"initial_speed": 0.1},
                    contacts={"particle": {"k_n": 1e4, "gamma_n": 5e3},

@@ -11,12 +11,19 @@ import pytest
 
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.engine.geometry import channel_geometry
-from sawtooth_twin.studies.stability import (CASES, OUTCOMES, Result, max_overlaps, run_case,
-                                             run_guarded, standard_scene, write_report)
-from sawtooth_twin.studies.spec import apply_changes
 from sawtooth_twin.engine.limits import max_stable_dt
-
-from conftest import ROOT, scene_dict
+from sawtooth_twin.studies.spec import apply_changes
+from sawtooth_twin.studies.stability import (
+    CASES,
+    OUTCOMES,
+    Result,
+    max_overlaps,
+    run_case,
+    run_guarded,
+    standard_scene,
+    write_report,
+)
+from tests.support import scene_dict
 
 BY_NAME = {c.name: c for c in CASES}
 CASE_SHORT = replace(BY_NAME["touching_head_on"], duration=0.01)

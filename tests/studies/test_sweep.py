@@ -10,16 +10,21 @@ import math
 import numpy as np
 import pytest
 
-from sawtooth_twin import Scene, Simulator, SceneError, SimulationUnstable
+from sawtooth_twin import Scene, SceneError, SimulationUnstable, Simulator
 from sawtooth_twin.cli import main
 from sawtooth_twin.engine.geometry import FACES
 from sawtooth_twin.studies.protocol import FACE_COLUMNS, advance, laps_done, run_one
-from sawtooth_twin.studies.spec import (OBSERVABLE_COLUMNS, RunLength, SpecError, apply_changes,
-                                        load_spec, parse_spec)
+from sawtooth_twin.studies.spec import (
+    OBSERVABLE_COLUMNS,
+    RunLength,
+    SpecError,
+    apply_changes,
+    load_spec,
+    parse_spec,
+)
 from sawtooth_twin.studies.store import csv_cell
 from sawtooth_twin.studies.sweep import run_sweep
-
-from conftest import ROOT, scene_dict
+from tests.support import ROOT, scene_dict
 
 CELLS = 2
 SMALL = scene_dict(particles={"fill": 0.4, "tracer_fraction": 0.1},
@@ -200,6 +205,7 @@ def test_example_spec_parses():
 
 # ----------------------------------------------------------------------------- on Dask
 
+@pytest.mark.dask
 def test_local_cluster_rows_equal_direct_runs(tmp_path):
     out = tmp_path / "sweep.csv"
     summary = run_sweep(parse_spec(spec()), out, workers=2, progress=False)
@@ -225,6 +231,7 @@ def test_the_faces_split_the_wall_collisions_and_their_shares():
     assert all(math.isnan(row[f"gamma_over_90_{f}"]) for f, n in counts.items() if n == 0)
 
 
+@pytest.mark.dask
 def test_a_csv_from_before_the_face_columns_resumes_with_them_empty(tmp_path):
     s = parse_spec(spec(seeds=[0]))
     out = tmp_path / "old.csv"
@@ -259,6 +266,7 @@ def scheduler():
     cluster.close()
 
 
+@pytest.mark.dask
 def test_failures_are_rows_and_resume_redoes_only_missing_runs(tmp_path, scheduler):
     import yaml
 
@@ -306,6 +314,7 @@ def test_failures_are_rows_and_resume_redoes_only_missing_runs(tmp_path, schedul
         run_sweep(other, out, scheduler=scheduler, progress=False)
 
 
+@pytest.mark.dask
 def test_laps_stop_at_the_first_check_past_the_target_or_at_the_cap(tmp_path, scheduler):
     """Checks every ``every`` and at the cap, in whole steps; a check counts past the warm-up.
     The row's stop step is the first counted check that meets the target (stop: laps), or the

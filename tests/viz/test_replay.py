@@ -22,8 +22,7 @@ import msg_adapters as ma
 from sawtooth_twin.cli import main
 from sawtooth_twin.viz.replay import ReplayError, replay
 from sawtooth_twin.viz.sink import ARROW_SECONDS
-
-from conftest import ROOT
+from tests.support import ROOT
 
 R = 0.006
 N = 5
@@ -152,8 +151,8 @@ def read_rrd(path: Path) -> dict[str, list[tuple[int | None, dict]]]:
 def at(rows: list, t: int | None) -> dict:
     """The components of one entity logged at time t (merged over chunks)."""
     merged: dict = {}
-    for time, comps in rows:
-        if time == t:
+    for stamp, comps in rows:
+        if stamp == t:
             merged.update(comps)
     assert merged, f"nothing logged at {t}"
     return merged
@@ -407,7 +406,7 @@ def test_sigkilled_recording_replays_every_flushed_frame(tmp_path, capsys):
         proc.stdout.close()
     assert proc.returncode == -signal.SIGKILL
 
-    from rerun.chunk import McapReader as RerunMcapReader    # an independent recovery
+    from rerun.chunk import McapReader as RerunMcapReader  # an independent recovery
     info = RerunMcapReader(path, recover=True).info()
     assert info.summary_source == "reconstructed"             # no summary: really cut short
     complete = info.message_count
@@ -437,11 +436,11 @@ def test_truncated_clean_file_replays_what_is_complete(tmp_path, where):
     """A cleanly closed recording of one chunk per frame, cut at a byte offset in the middle:
     the frames of the chunks wholly before the cut are replayed (chunk extents from the full
     file's own index), the later ones are not."""
-    import msg_adapters as ma
     from rclpy.qos import QoSProfile
     from sensor_msgs.msg import PointCloud2
     from std_msgs.msg import Float64
 
+    import msg_adapters as ma
     from sawtooth_twin.ros.recorder import McapRecorder
 
     full, frames = tmp_path / "full.mcap", 12
