@@ -9,8 +9,8 @@ neighbours."""
 import numpy as np
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.observables import post_collision_angles
-from sawtooth_twin.sweep import apply_changes, load_spec
+from sawtooth_twin.engine.observables import post_collision_angles
+from sawtooth_twin.studies.spec import load_spec
 
 LIMITS = (0.012, 0.02, 0.03, 0.05)  # [s]
 WARMUP, DURATION = 10.0, 60.0  # [s]

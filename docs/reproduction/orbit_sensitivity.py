@@ -5,10 +5,9 @@
 wall damping, four seeds: its side-wall contacts in 600 s. 2. A lone sphere under Table I read
 literally (fig2_table1's scene, initial_speed 0.1 m/s) with one change at a time: its drift from
 100 s to 300 s, four seeds."""
-import numpy as np
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.sweep import apply_changes, load_spec
+from sawtooth_twin.studies.spec import apply_changes, load_spec
 
 spec = load_spec("config/sweeps/fig2_table1.yaml")
 literal = next(t.scene for t in spec.tasks() if dict(t.values)["particles.count"] == 1)

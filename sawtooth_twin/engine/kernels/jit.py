@@ -1,0 +1,55 @@
+"""The numba flags and cache policy, in one place.
+
+Kernels are cached on disk (numba's ``cache=True``), so a scene shape compiles once per machine.
+numba keys a cached kernel on its own source file only, not on the kernels it inlines, so the cache
+lives in a folder named after a hash of every kernel source: editing any kernel starts a fresh
+cache. The folder is ``$NUMBA_CACHE_DIR`` if set, else ``~/.cache/sawtooth_twin/numba-<hash>``.
+``error_model="numpy"`` drops the division checks of the Python error model (zero distances are
+guarded explicitly). Of ``fastmath`` only ``contract`` (fused multiply-add): nothing is
+reassociated, so a run is bit-identical to a rerun on the same machine.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+from typing import Callable
+
+import numba
+import numba.core.config
+
+JIT_OPTIONS: dict = {
+    "cache": True,
+    "error_model": "numpy",
+    "nogil": True,
+    "boundscheck": False,
+    # fused multiply-add only: no reassociation, so results stay bit-identical run to run
+    "fastmath": {"contract"},
+}
+
+
+def _cache_dir() -> str:
+    here = Path(__file__).parent  # kernels/, this file included
+    digest = hashlib.sha256(numba.__version__.encode())
+    for src in sorted(here.glob("*.py")):
+        digest.update(src.read_bytes())
+    base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+    return str(base / "sawtooth_twin" / f"numba-{digest.hexdigest()[:16]}")
+
+
+if not os.environ.get("NUMBA_CACHE_DIR"):
+    numba.core.config.CACHE_DIR = _cache_dir()
+
+
+def kernel(fn: Callable | None = None, *, cache: bool = True) -> Callable:
+    """Compile ``fn`` with the project's flags (use for every numba function); as
+    ``kernel(cache=False)``, a decorator that compiles without the disk cache."""
+    if fn is None:
+        return lambda f: numba.njit(**{**JIT_OPTIONS, "cache": cache})(f)
+    return numba.njit(**{**JIT_OPTIONS, "cache": cache})(fn)
+
+
+def inline_kernel(fn: Callable) -> Callable:
+    """Like :func:`kernel`, inlined at numba IR level into its callers (small hot helpers), so
+    compile-time constant flags of the caller prune the callee's branches too."""
+    return numba.njit(inline="always", **JIT_OPTIONS)(fn)

@@ -1,0 +1,324 @@
+"""The step kernel, built per Plan: the Plan's flags are compile-time constants of the closure,
+so LLVM removes every branch of an absent term (absent code, not terms multiplied by zero).
+
+One call advances up to ``nsteps`` steps with no Python in between and no allocation except at a
+neighbour-list rebuild. It stops early with a status the Python wrapper acts on.
+"""
+import math
+
+from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
+from .cell_list import build_neighbours
+from .fpenv import FLUSH, FTZ_DAZ, read_mxcsr, write_mxcsr
+from .integrators import correct, correct_all, predict, predict_all
+from .jit import inline_kernel, kernel
+from .pairs import pair_forces
+from .walls import build_wall_items, wall_item_forces
+
+# EVENTS_FULL: an event or sample buffer is full (drain it and call again)
+DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
+
+@inline_kernel
+def accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive):
+    """Add the drive and the base friction to the contact forces in scratch's force (n, 2)
+    [N] and turn them into translational accelerations [m/s^2], in place; the friction's
+    angular accelerations [rad/s^2] go to alpha (n, 2). A sphere that starts to slide gets its
+    spin stack written from its translation. drive: ``layout.DriveTerms``; the other arguments
+    as in :func:`evaluate`."""
+    tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last = spheres
+    x_ev, v_ev, w_ev, force, alpha = scratch
+    period = prm.period if PERIODIC else 0.0
+    drive_fx = 0.0
+    if DRIVE:
+        omega = drive.omega
+        drive_fx = -prm.mass * drive.amplitude * omega * omega * math.cos(
+            drive.phase + omega * prm.dt * (step - drive.step))
+    for i in range(x_ev.shape[0]):
+        fox = force[i, 0]
+        if DRIVE:
+            fox += drive_fx
+        foy = force[i, 1]
+        if BASE:
+            was_rolling = rolling[i]
+            sx = 0.0
+            sy = 0.0
+            if not was_rolling:
+                sx = v_ev[i, 0] - prm.radius * w_ev[i, 1]
+                sy = v_ev[i, 1] + prm.radius * w_ev[i, 0]
+            fx, fy, roll, ux, uy = kondic_friction(
+                fox, foy, sx, sy, was_rolling, slip_u[i, 0], slip_u[i, 1], prm.mu_s_mg,
+                prm.mu_d_mg, prm.slip_hold)
+            rolling[i] = roll
+            slip_u[i, 0] = ux
+            slip_u[i, 1] = uy
+            if was_rolling and not roll:
+                slave_spin(tr, rot, anchor, i, tr[0, i, 1] + image[i] * period, prm.radius)
+            fox += fx
+            foy += fy
+            # I dw/dt = (-R z) x f: dw_x/dt = R f_y / I, dw_y/dt = -R f_x / I
+            alpha[i, 0] = prm.r_over_inertia * fy
+            alpha[i, 1] = -prm.r_over_inertia * fx
+        force[i, 0] = fox * prm.inv_m
+        force[i, 1] = foy * prm.inv_m
+
+
+@inline_kernel
+def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratch, lists, walls,
+             events, prm, drive):
+    """Accelerations at the evaluation point (x_ev, v_ev, w_ev): force (n, 2), zeroed by the
+    caller (fused with its own loops), gets the contact forces, then :func:`accelerations`
+    makes it the translational acceleration [m/s^2] and alpha (n, 2) the angular one
+    [rad/s^2]. w_ev is read for sliding spheres only. The flags are the caller's compile-time
+    constants.
+    spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last) state arrays;
+    scratch = (x_ev, v_ev, w_ev, force, alpha); lists = (pair_start, pair_i, pair_j, pair_since,
+    wall_start, wall_i, wall_item, touched) (see ``neighbours.NeighbourList``; touched: (n,)
+    bool all False); events = (pair_events, n_pair_events, wall_events, n_wall_events).
+    Returns (largest overlap [m], its particle)."""
+    wall_since = spheres[6]
+    wall_last = spheres[7]
+    x_ev, v_ev, w_ev, force, alpha = scratch
+    pair_start, pair_i, pair_j, pair_since, wall_start, wall_i, wall_item, touched = lists
+    pair_events, n_pair_events, wall_events, n_wall_events = events
+    period = prm.period if PERIODIC else 0.0
+    worst = 0.0
+    worst_i = -1
+    if PAIRS:
+        worst, worst_i = pair_forces(
+            x_ev, v_ev, force, pair_start, pair_i, pair_j, period, PERIODIC, prm.diameter,
+            prm.k_n, prm.gamma_m, prm.inv_d, OBSERVE, pair_since, step,
+            pair_events, n_pair_events)
+    if WALLS:
+        o, oi = wall_item_forces(
+            x_ev, v_ev, force, walls, wall_start, wall_i, wall_item, prm.radius, prm.k_w,
+            prm.gamma_mw, prm.inv_d, OBSERVE, touched, wall_since, wall_last, step,
+            wall_events, n_wall_events)
+        if o > worst:
+            worst = o
+            worst_i = oi
+
+    accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive)
+    return worst, worst_i
+
+
+@inline_kernel
+def predict_spins(GEAR, rolling, rot_f, w_f, inv_dt):
+    """Predict the spin stacks (K, 2n) of the sliding spheres; w_f (2n,) gets their predicted
+    spins [rad/s]. Rolling spheres' spin stacks are slaved to their translation."""
+    for i in range(rolling.shape[0]):
+        if not rolling[i]:
+            for j in range(2 * i, 2 * i + 2):
+                w_f[j] = predict(GEAR, rot_f, j) * inv_dt
+
+
+@inline_kernel
+def finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f, ref_pos, stale, prm):
+    """After the translation's correction: correct the sliding spheres' spin stacks with
+    alpha_f (2n,) [rad/s^2] and snap those whose slip passed through zero back to rolling;
+    check every sphere's speed (NaN, runaway); wrap positions into the periodic corridor;
+    mark the neighbour lists stale if a sphere wrapped or moved half the skin from ref_pos
+    (n, 2) [m]. Returns -1, or the first sphere whose speed is NaN or above the runaway bound
+    (see :func:`speed_status`)."""
+    tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last = spheres
+    period = prm.period if PERIODIC else 0.0
+    for i in range(tr.shape[1]):
+        if BASE and not rolling[i]:
+            for j in range(2 * i, 2 * i + 2):
+                correct(GEAR, rot_f, j, alpha_f[j], prm.half_dt2)
+            if prm.mu_d_mg > 0.0 and slip_reversed(
+                    tr[1, i, 0], tr[1, i, 1], rot[1, i, 0], rot[1, i, 1], slip_u[i, 0],
+                    slip_u[i, 1], prm.radius):
+                snap_to_rolling(tr, rot, i, prm.radius)
+                anchor_spin(tr, rot, anchor, i, tr[0, i, 1] + image[i] * period, prm.radius)
+                rolling[i] = True
+        v2 = tr[1, i, 0] * tr[1, i, 0] + tr[1, i, 1] * tr[1, i, 1]
+        if not v2 <= prm.vmax_dt2:
+            return i
+        if PERIODIC:
+            # A wrapped sphere's wall list names the walls at its old image: rebuild.
+            if tr[0, i, 1] >= period:
+                tr[0, i, 1] -= period
+                image[i] += 1
+                stale[0] = True
+            elif tr[0, i, 1] < 0.0:
+                tr[0, i, 1] += period
+                image[i] -= 1
+                stale[0] = True
+        if LISTS:
+            dx = tr[0, i, 0] - ref_pos[i, 0]
+            dy = tr[0, i, 1] + image[i] * period - ref_pos[i, 1]
+            if dx * dx + dy * dy > prm.half_skin2:
+                stale[0] = True
+    return -1
+
+
+@inline_kernel
+def speed_status(tr, i, inv_dt):
+    """(status, value) of sphere i that :func:`finish_step` found too fast: NOT_FINITE with
+    its v^2 dt^2, or RUNAWAY with its speed [m/s]."""
+    v2 = tr[1, i, 0] * tr[1, i, 0] + tr[1, i, 1] * tr[1, i, 1]
+    if v2 != v2:
+        return NOT_FINITE, v2
+    return RUNAWAY, math.sqrt(v2) * inv_dt
+
+
+@inline_kernel
+def write_sample(tr, image, period, mass, inv_dt, step, dt, samples, n_samples):
+    """Append (time [s], mean unwrapped y [m], translational kinetic energy [J]) of the state
+    after ``step`` to ``samples`` (cap, 3), counted in ``n_samples[0]``."""
+    n = tr.shape[1]
+    y = 0.0
+    v2 = 0.0
+    for i in range(n):
+        y += tr[0, i, 1] + image[i] * period
+        v2 += tr[1, i, 0] * tr[1, i, 0] + tr[1, i, 1] * tr[1, i, 1]
+    k = n_samples[0]
+    samples[k, 0] = step * dt
+    samples[k, 1] = y / n
+    samples[k, 2] = 0.5 * mass * v2 * inv_dt * inv_dt
+    n_samples[0] = k + 1
+
+
+@inline_kernel
+def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs, walls, wall_list,
+                  ref_pos):
+    """Rebuild the pair and wall lists from the current positions and remember the unwrapped
+    positions [m] for the rebuild rule. pairs = (pair_start, pair_i, pair_j, pair_since,
+    spare_start, spare_j, spare_since), wall_list = (wall_start, wall_i, wall_item).
+    Returns False if a list overflowed."""
+    if PAIRS:
+        pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since = pairs
+        if not build_neighbours(tr[0], prm.cutoff, period, pair_start, pair_i, pair_j, OBSERVE,
+                                pair_since, spare_start, spare_j, spare_since):
+            return False
+    if WALLS:
+        wall_start, wall_i, wall_item = wall_list
+        if not build_wall_items(tr[0], walls, prm.inv_bin, prm.wall_reach, wall_start, wall_i,
+                                wall_item):
+            return False
+    for i in range(tr.shape[1]):
+        ref_pos[i, 0] = tr[0, i, 0]
+        ref_pos[i, 1] = tr[0, i, 1] + image[i] * period
+    return True
+
+
+def make_step_kernel(plan, *, cache=True):
+    """Compile (or load from numba's disk cache) the step kernel of ``plan``. ``cache=False``
+    compiles afresh, keeping the machine code to inspect (a cached kernel keeps none)."""
+    GEAR = plan.method == "gear5"
+    PAIRS = plan.pairs
+    WALLS = plan.walls
+    BASE = plan.base
+    DRIVE = plan.drive
+    PERIODIC = plan.periodic
+    OBSERVE = plan.observe
+    LISTS = PAIRS or WALLS  # neighbour structures with the skin rebuild rule
+
+    @kernel(cache=cache)
+    def run_steps(nsteps, step0, state, neighbours, walls, buffers, workspace, sample_every, prm,
+                  drive):
+        """Advance from step ``step0``. Returns (status, steps done, particle, value).
+        After every step that is a multiple of ``sample_every`` a sample is written (see
+        :func:`write_sample`).
+        ``nsteps = 0`` only sets the accelerations r_2 from the forces of the current state,
+        as an integrator needs before its first step.
+
+        state, neighbours, buffers, workspace, prm, drive: the named tuples of ``layout.py``
+        (StateArrays, ListArrays, EventBuffers, WorkArrays, Params, DriveTerms); walls:
+        ``walls.WallArrays``. The event buffers need room for a step's events, or the call
+        returns EVENTS_FULL at once.
+        """
+        tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last = state
+        (pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since, wall_start,
+         wall_i, wall_item, ref_pos, stale, builds) = neighbours
+        pair_events, n_pair_events, wall_events, n_wall_events, samples, n_samples = buffers
+        scratch, touched = workspace
+        n = tr.shape[1]
+        m = 2 * n
+        period = prm.period if PERIODIC else 0.0
+        x_ev = tr[0]  # the predictors leave the evaluation positions in r_0
+        v_ev = scratch[0]
+        w_ev = scratch[1]
+        force = scratch[2]
+        alpha = scratch[3]
+        spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last)
+        lists = (pair_start, pair_i, pair_j, pair_since, wall_start, wall_i, wall_item, touched)
+        pairs = (pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since)
+        wall_list = (wall_start, wall_i, wall_item)
+        events = (pair_events, n_pair_events, wall_events, n_wall_events)
+        # flat (K, 2n) / (2n,) views for the vectorised integrator loops
+        tr_f = tr.reshape((tr.shape[0], m))
+        rot_f = rot.reshape((rot.shape[0], m))
+        v_f = v_ev.reshape(m)
+        w_f = w_ev.reshape(m)
+        force_f = force.reshape(m)
+        alpha_f = alpha.reshape(m)
+        work = (x_ev, v_ev, w_ev, force, alpha)
+        if nsteps == 0:
+            if LISTS and stale[0]:
+                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs,
+                                     walls, wall_list, ref_pos):
+                    return NEIGHBOURS_FULL, 0, -1, 0.0
+                stale[0] = False
+                builds[0] += 1
+            for j in range(m):
+                v_f[j] = tr_f[1, j] * prm.inv_dt
+                w_f[j] = rot_f[1, j] * prm.inv_dt
+                force_f[j] = 0.0
+            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step0, spheres,
+                                      work, lists, walls, events, prm, drive)
+            for j in range(m):
+                tr_f[2, j] = prm.half_dt2 * force_f[j]
+                if BASE:
+                    rot_f[2, j] = prm.half_dt2 * alpha_f[j]
+            if worst > prm.max_overlap:
+                return OVERLAP, 0, worst_i, worst
+            return DONE, 0, -1, 0.0
+        for s in range(nsteps):
+            step = step0 + s + 1  # the step that ends at time step * dt
+            if n_samples[0] >= samples.shape[0]:
+                return EVENTS_FULL, s, -1, 0.0
+            if OBSERVE:
+                if PAIRS and pair_events.shape[0] - n_pair_events[0] < pair_j.shape[0]:
+                    return EVENTS_FULL, s, -1, 0.0
+                if WALLS and wall_events.shape[0] - n_wall_events[0] < n:
+                    return EVENTS_FULL, s, -1, 0.0
+            if LISTS and stale[0]:
+                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs,
+                                     walls, wall_list, ref_pos):
+                    return NEIGHBOURS_FULL, s, -1, 0.0
+                stale[0] = False
+                builds[0] += 1
+
+            predict_all(GEAR, tr_f, v_f, prm.inv_dt)
+            for j in range(m):
+                force_f[j] = 0.0
+            if BASE:
+                predict_spins(GEAR, rolling, rot_f, w_f, prm.inv_dt)
+            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres,
+                                      work, lists, walls, events, prm, drive)
+            if worst > prm.max_overlap:
+                return OVERLAP, s, worst_i, worst
+            correct_all(GEAR, tr_f, force_f, prm.half_dt2)
+            bad = finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f, ref_pos,
+                              stale, prm)
+            if bad >= 0:
+                status, value = speed_status(tr, bad, prm.inv_dt)
+                return status, s, bad, value
+            if step % sample_every == 0:
+                write_sample(tr, image, period, prm.mass, prm.inv_dt, step, prm.dt, samples,
+                             n_samples)
+        return DONE, nsteps, -1, 0.0
+
+    if not (plan.flush and FLUSH):
+        return run_steps
+
+    @kernel(cache=cache)
+    def run_steps_flushed(*args):
+        """:func:`run_steps` with subnormal numbers flushed to zero (``fpenv``)."""
+        csr = read_mxcsr()
+        write_mxcsr(csr | FTZ_DAZ)
+        out = run_steps(*args)
+        write_mxcsr(csr)
+        return out
+
+    return run_steps_flushed

@@ -1,0 +1,455 @@
+"""The Simulator: owns the state arrays, advances in chunks, runs the guards, fills observables."""
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+
+from ..errors import SceneError, SimulationUnstable
+from . import limits
+from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
+from .integrators import INTEGRATORS
+from .kernels import step as step_kernel
+from .kernels.base import slave_rolling_spins
+from .kernels.layout import NO_DRIVE, DriveTerms, EventBuffers, Params, WorkArrays
+from .kernels.walls import WallArrays
+from .neighbours import SKIN_FRACTION, NeighbourList
+from .observables import (
+    Estimate,
+    contact_durations,
+    drift_velocity,
+    mean_estimate,
+    post_collision_angles,
+)
+from .plan import Plan
+from .scene import Drive, Scene
+from .state import State
+
+_KERNELS: dict[Plan, Callable] = {}
+CHUNK_STEPS = 20_000  # steps per kernel call: Python overhead and checkpoint copies are rare
+SAMPLE_BUFFER = 256   # samples the kernel can write before Python drains them
+MIN_PAIR_EVENTS = 1 << 16  # rows of the pair-event buffer at least (it also follows the list)
+# Stands in for the walls of a channel-less scene: its kernel has no wall code to read it.
+_NO_WALLS = WallArrays(*([np.zeros((0, 2))] * 3), np.zeros(0), *([np.zeros((0, 2))] * 3),
+                       *([np.zeros(1, np.int64)] * 4), np.zeros(2))
+
+
+def compiled_kernel(plan: Plan) -> Callable:
+    """The step kernel of ``plan``, compiled once per process (and cached on disk by numba;
+    ``kernels.step.make_step_kernel(plan, cache=False)`` builds one afresh)."""
+    if plan not in _KERNELS:
+        _KERNELS[plan] = step_kernel.make_step_kernel(plan)
+    return _KERNELS[plan]
+
+
+def initial_positions(scene: Scene, geom: ChannelGeometry | None,
+                      rng: np.random.Generator) -> np.ndarray:
+    """(n, 2) [m]: the scene's explicit positions, or n sites drawn at random (without
+    replacement) from the channel's dense packing, so any fill up to 1 places."""
+    p = scene.particles
+    if p.positions is not None:
+        return p.positions.copy()
+    sites = geom.all_sites()
+    return sites[np.sort(rng.choice(len(sites), size=p.count, replace=False))]
+
+
+def rolling_start(speed: float, radius: float,
+                  angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Velocities (n, 2) [m/s] of ``speed`` along ``angles`` [rad] and the spins (n, 2) [rad/s]
+    that make them roll (contact point at rest: v_x = R w_y, v_y = -R w_x)."""
+    vel = speed * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    return vel, np.stack([-vel[:, 1], vel[:, 0]], axis=1) / radius
+
+
+class Simulator:
+    """Runs a :class:`Scene`.
+
+    Public arrays are copies in the container frame: ``positions`` (n, 2) [m] wrapped into the
+    periodic channel, ``unwrapped_positions`` (n, 2) [m], ``velocities`` (n, 2) [m/s], ``spins``
+    (n, 2) [rad/s] (w_x, w_y). ``time`` [s]. ``tracers``: (n,) bool.
+
+    Options (keyword only):
+
+    - ``check``: refuse a scene whose dt cannot resolve its stiffest contact
+      (``limits.check_scene``, also on :meth:`set_drive`); False runs it anyway, for studies
+      of what happens past the limit (the run-time guards against NaN, deep overlap and
+      runaway speed stay on).
+    - ``observe``: record contact events (durations, post-collision angles);
+      ``flush_subnormals``: run the kernel with subnormal numbers flushed to zero
+      (``kernels/fpenv.py``; off only to measure what that saves).
+    - ``plan``: the kernel's compile-time shape, by default ``Plan.of(scene, observe=...,
+      flush=...)``. A plan may leave out blocks the scene has (a benchmark's variant: the same
+      scene with one term compiled out), never add one, and names the scene's integrator.
+    - ``kernel``: the compiled step kernel to run, by default :func:`compiled_kernel` of the
+      plan (shared in the process, cached on disk); e.g. ``make_step_kernel(plan, cache=False)``
+      for one whose machine code can be inspected.
+    - ``sample_interval`` [s] between the drift samples.
+    - ``list_capacity``: the room of the pair and wall lists at start [entries] (default: from
+      the sphere count, ``neighbours.INITIAL_*``); ``min_pair_events``: the least rows of the
+      pair-event buffer (it also follows the list). Both grow as needed; small values only
+      exercise the growth.
+    """
+
+    def __init__(self, scene: Scene, *, check: bool = True, observe: bool = True,
+                 flush_subnormals: bool = True, plan: Plan | None = None,
+                 kernel: Callable | None = None, sample_interval: float = 0.01,
+                 list_capacity: int | None = None,
+                 min_pair_events: int = MIN_PAIR_EVENTS) -> None:
+        self.check = check
+        if check:
+            limits.check_scene(scene)
+        self.scene = scene
+        self.plan = (Plan.of(scene, observe=observe, flush=flush_subnormals) if plan is None
+                     else Plan.of(scene).variant(plan))
+        self.geometry = (channel_geometry(scene.channel, scene.particles.radius)
+                         if scene.channel is not None else None)
+        p = scene.particles
+        dt = scene.integrator.dt
+        self.dt = dt
+        n = p.count
+        rng = np.random.default_rng(scene.seed)
+        pos = initial_positions(scene, self.geometry, rng)
+        vel = p.velocities.copy() if p.velocities is not None else np.zeros((n, 2))
+        spin = p.spins.copy() if p.spins is not None else np.zeros((n, 2))
+        self.tracers = np.zeros(n, dtype=bool)
+        self.tracers[rng.permutation(n)[:round(p.tracer_fraction * n)]] = True
+        if p.initial_speed > 0.0:  # drawn last: scenes without it keep their seeded state
+            vel, spin = rolling_start(p.initial_speed, p.radius, rng.uniform(0, 2 * math.pi, n))
+
+        depth = INTEGRATORS[scene.integrator.method].stack_depth
+        trans = np.zeros((depth, n, 2))
+        rot = np.zeros((depth, n, 2))
+        trans[0] = pos
+        trans[1] = vel * dt
+        rot[1] = spin * dt
+        # the kernel writes no subnormal number (kernels.fpenv); nor does the start
+        for stack in (trans, rot):
+            stack[np.abs(stack) < np.finfo(stack.dtype).tiny] = 0.0
+        slip = vel + p.radius * np.stack([-spin[:, 1], spin[:, 0]], axis=1)
+        self.state = State(trans=trans, rot=rot, anchor=np.zeros((n, 2)),
+                           image=np.zeros(n, np.int64),
+                           rolling=np.hypot(slip[:, 0], slip[:, 1]) < 1e-9,
+                           slip_u=np.zeros((n, 2)), wall_since=np.full(n, -1, np.int64),
+                           wall_last=np.zeros((n, 4)), step=np.zeros(1, np.int64))
+        if self.geometry is not None:
+            self.state.image[:] = np.floor_divide(pos[:, 1], self.geometry.period).astype(np.int64)
+            trans[0, :, 1] -= self.state.image * self.geometry.period
+        # rolling spheres: spin angle = anchor + (-y / R, x / R), starting from angle 0
+        self.state.anchor[:, 0] = pos[:, 1] / p.radius
+        self.state.anchor[:, 1] = -pos[:, 0] / p.radius
+        self._mean_y0 = float(np.mean(pos[:, 1]))
+        self.neighbours = NeighbourList.empty(n, list_capacity, list_capacity)
+        self._work = WorkArrays(scratch=np.zeros((4, n, 2)),  # kernel work arrays
+                                touched=np.zeros(n, np.bool_))  # all False between steps
+        self._min_pair_events = min_pair_events
+        self._pair_events = np.zeros((0, 4))  # sized to the pair list in _fit_event_buffers
+        self._wall_events = np.zeros((max(1 << 14, 4 * n), 7))
+        self._n_pair = np.zeros(1, np.int64)
+        self._n_wall = np.zeros(1, np.int64)
+        self._pair_log: list[np.ndarray] = []
+        self._wall_log: list[np.ndarray] = []
+        self._drive = NO_DRIVE
+        if scene.drive is not None:
+            self._drive = DriveTerms(float(scene.drive.amplitude),
+                                     2 * math.pi * scene.drive.frequency, 0.0, 0.0)
+        self._params = self._make_params(scene)
+        self._kernel = compiled_kernel(self.plan) if kernel is None else kernel
+        self.sample_steps = max(1, round(sample_interval / dt))
+        self._sample_buffer = np.zeros((SAMPLE_BUFFER, 3))
+        self._n_samples = np.zeros(1, np.int64)
+        self._sample_log: list[np.ndarray] = []
+        self._advance(0)  # initial accelerations, and the guards on the initial state
+        s = self.state
+        step_kernel.write_sample(s.trans, s.image, self._params.period, p.mass, 1.0 / dt, 0, dt,
+                                 self._sample_buffer, self._n_samples)
+
+    # ------------------------------------------------------------------ set-up helpers
+    def _make_params(self, scene: Scene) -> Params:
+        p = scene.particles
+        pc, wc, base = scene.particle_contacts, scene.wall_contacts, scene.base
+        geom = self.geometry
+        skin = SKIN_FRACTION * p.diameter
+        return Params(
+            dt=self.dt, inv_dt=1.0 / self.dt, half_dt2=0.5 * self.dt ** 2,
+            period=geom.period if geom else 0.0, radius=p.radius, diameter=p.diameter,
+            inv_d=1.0 / p.diameter, inv_m=1.0 / p.mass, mass=p.mass,
+            r_over_inertia=p.radius / p.inertia,
+            k_n=pc.k_n if pc else 0.0, gamma_m=pc.gamma_n * p.mass / 2.0 if pc else 0.0,
+            k_w=wc.k_n if wc else 0.0, gamma_mw=wc.gamma_n * p.mass if wc else 0.0,
+            mu_s_mg=base.mu_s * p.mass * base.gravity if base else 0.0,
+            mu_d_mg=base.mu_d * p.mass * base.gravity if base else 0.0,
+            max_overlap=limits.MAX_OVERLAP_FRACTION * p.diameter,
+            vmax_dt2=(limits.runaway_speed(scene) * self.dt) ** 2,
+            cutoff=p.diameter + skin, half_skin2=(0.5 * skin) ** 2,
+            inv_bin=1.0 / geom.walls.bin_size if geom else 0.0,
+            wall_reach=wall_list_reach(p.radius),
+            slip_hold=(3.5 * base.mu_d * base.gravity * self.dt
+                       / INTEGRATORS[scene.integrator.method].damping_stable_h
+                       if base else 0.0))
+
+    # ------------------------------------------------------------------ public state
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return int(self.state.step[0]) * self.dt
+
+    @property
+    def step_count(self) -> int:
+        """Steps taken since the start."""
+        return int(self.state.step[0])
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(n, 2) [m] sphere centres, y wrapped into the channel's period (a copy)."""
+        return self.state.trans[0].copy()
+
+    @property
+    def unwrapped_positions(self) -> np.ndarray:
+        """(n, 2) [m] sphere centres with y counted across periods (a copy)."""
+        pos = self.state.trans[0].copy()
+        if self.geometry is not None:
+            pos[:, 1] += self.state.image * self.geometry.period
+        return pos
+
+    @property
+    def velocities(self) -> np.ndarray:
+        """(n, 2) [m/s] sphere velocities."""
+        return self.state.trans[1] / self.dt
+
+    def _spin_level(self, k: int) -> np.ndarray:
+        """Level k of the spin stack, rolling spheres' written from their translation."""
+        s = self.state
+        rot = s.rot.copy()
+        if self.scene.base is not None:
+            slave_rolling_spins(s.trans, rot, s.anchor, s.image, self._params.period, s.rolling,
+                                self.scene.particles.radius)
+        return rot[k]
+
+    @property
+    def spins(self) -> np.ndarray:
+        """(n, 2) [rad/s] sphere spins (w_x, w_y), a rolling sphere's written from its translation."""
+        return self._spin_level(1) / self.dt
+
+    @property
+    def spin_angles(self) -> np.ndarray:
+        """(n, 2) [rad]: the integrated horizontal spin (rotation vector components)."""
+        return self._spin_level(0)
+
+    @property
+    def kernel_params(self) -> Params:
+        """The scalars the step kernel runs with (for benchmarks timing its stages)."""
+        return self._params
+
+    @property
+    def drive_terms(self) -> DriveTerms:
+        """The kernel's drive: amplitude [m], omega [rad/s], phase [rad] at step ``step``."""
+        return self._drive
+
+    @property
+    def drive_array(self) -> np.ndarray:
+        """(4,) :attr:`drive_terms` as an array (amplitude, omega, phase, step; a copy)."""
+        return np.array(self._drive, dtype=np.float64)
+
+    @property
+    def drive(self) -> Drive | None:
+        """The drive as last set (amplitude [m], frequency [Hz]); None without a drive block."""
+        return self.scene.drive
+
+    def drive_phase(self, step: int | None = None) -> float:
+        """Drive phase [rad] at ``step`` (default: now); X(t) = -A cos(phase)."""
+        step = self.step_count if step is None else step
+        d = self._drive
+        return float(d.phase + d.omega * self.dt * (step - d.step))
+
+    def set_drive(self, amplitude: float, frequency: float) -> None:
+        """Change the drive from the next step on, keeping its phase continuous.
+
+        amplitude [m] >= 0, frequency [Hz] >= 0, finite; refused (SceneError, or
+        SimulationUnstable if dt could not resolve the faster impacts and ``check`` is on)
+        without changing anything.
+        """
+        if self.scene.drive is None:
+            raise SceneError("this scene has no drive block, so its kernel has no drive term; "
+                             "add drive: {amplitude: 0.0, frequency: 0.0} to the scene")
+        for name, value in (("amplitude", amplitude), ("frequency", frequency)):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                    or not math.isfinite(value) or value < 0:
+                raise SceneError(f"drive.{name} = {value!r} is outside the allowed range [0, inf)")
+        scene = self.scene.with_changes(
+            drive=Drive(amplitude=float(amplitude), frequency=float(frequency)))
+        if self.check:
+            limits.check_scene(scene)
+        phase = math.fmod(self.drive_phase(), 2 * math.pi)
+        self._drive = DriveTerms(float(amplitude), 2 * math.pi * frequency, phase,
+                                 float(self.step_count))
+        self.scene = scene  # the runaway guard scales with the drive
+        self._params = self._make_params(scene)
+
+    def set_state(self, state: State) -> None:
+        """Continue from ``state`` (e.g. another Simulator's of the same scene): its arrays are
+        copied in, the neighbour lists rebuilt and the accelerations evaluated again by this
+        simulator's kernel, so a kernel variant (``plan=``) runs on exactly that state. The
+        samples and events recorded so far stay this simulator's own."""
+        self.state.restore(state)
+        self.neighbours = NeighbourList.empty(self.scene.particles.count,
+                                              self.neighbours.pair_capacity,
+                                              self.neighbours.wall_i.shape[0])
+        self._advance(0)
+
+    # ------------------------------------------------------------------ running
+    def run(self, seconds: float, *, progress: Callable[[int], None] | None = None) -> None:
+        """Advance by round(seconds / dt) steps. ``progress(k)`` is called with the steps done
+        since the last call. Raises SimulationUnstable, with the state as it was at the start
+        of the chunk of at most CHUNK_STEPS steps in which it happened."""
+        if not math.isfinite(seconds) or seconds < 0:
+            raise SceneError(f"run: seconds = {seconds!r}; allowed: a finite number >= 0")
+        self.run_steps(round(seconds / self.dt), progress=progress)
+
+    def run_steps(self, nsteps: int, *, progress: Callable[[int], None] | None = None) -> None:
+        """Advance by exactly ``nsteps`` steps (see :meth:`run`)."""
+        if isinstance(nsteps, bool) or not isinstance(nsteps, (int, np.integer)) or nsteps < 0:
+            raise SceneError(f"run_steps: nsteps = {nsteps!r}; allowed: an integer >= 0")
+        remaining = int(nsteps)
+        while remaining > 0:
+            chunk = min(remaining, CHUNK_STEPS)
+            self._advance(chunk)
+            remaining -= chunk
+            if progress is not None:
+                progress(chunk)
+
+    def _fit_event_buffers(self) -> None:
+        """Give the (drained) pair-event buffer room for a few steps' worth of events of every
+        listed pair: the kernel stops with EVENTS_FULL while the room is below the pair
+        capacity, so a buffer smaller than that would never let it step."""
+        need = 4 * self.neighbours.pair_capacity
+        if self._pair_events.shape[0] < need:
+            assert self._n_pair[0] == 0, "pair events must be drained before resizing"
+            self._pair_events = np.zeros((max(self._min_pair_events, need), 4))
+
+    def _advance(self, nsteps: int) -> None:
+        self._drain_events()
+        self._fit_event_buffers()
+        logs = (self._pair_log, self._wall_log, self._sample_log)
+        checkpoint = (self.state.copy(), self.neighbours.copy(), [len(g) for g in logs])
+        done = 0
+        while True:
+            status, steps, particle, value = self._call(nsteps - done)
+            done += steps
+            self.state.step[0] += steps
+            self._drain_events()
+            if status == step_kernel.NEIGHBOURS_FULL:
+                self.neighbours = self.neighbours.grown()
+                self._fit_event_buffers()
+            elif status == step_kernel.EVENTS_FULL and steps == 0:
+                # the buffers were drained before the call: they can never have room
+                raise RuntimeError("event buffers smaller than one step's events (a bug)")
+            elif status in (step_kernel.NOT_FINITE, step_kernel.OVERLAP, step_kernel.RUNAWAY):
+                t = (int(self.state.step[0]) + 1) * self.dt
+                self.state.restore(checkpoint[0])
+                self.neighbours = checkpoint[1]
+                for log, keep in zip(logs, checkpoint[2]):
+                    del log[keep:]  # events and samples past the restored state
+                raise SimulationUnstable(self._describe(status, particle, value, t),
+                                         time=t, particle=int(particle))
+            if status == step_kernel.DONE and done >= nsteps:
+                return
+
+    def _describe(self, status: int, particle: int, value: float, t: float) -> str:
+        where = f"at t = {t:.6g} s, particle {particle}"
+        if status == step_kernel.NOT_FINITE:
+            return f"the state became NaN/infinite {where}"
+        if status == step_kernel.OVERLAP:
+            d = self.scene.particles.diameter
+            return (f"overlap of {value:.3g} m = {100 * value / d:.0f} % of the diameter {where} "
+                    f"(allowed: {100 * limits.MAX_OVERLAP_FRACTION:.0f} %); the contacts are "
+                    f"too soft or dt too large (largest dt resolving the contacts: "
+                    f"{limits.max_stable_dt(self.scene):.3g} s)")
+        limit = limits.runaway_speed(self.scene)
+        digits = next(n for n in (3, 6, 9, 17) if f"{value:.{n}g}" != f"{limit:.{n}g}")
+        return (f"runaway energy {where}: speed {value:.{digits}g} m/s exceeds "
+                f"{limit:.{digits}g} m/s")
+
+    def _call(self, nsteps: int):
+        walls = self.geometry.walls.arrays if self.geometry is not None else _NO_WALLS
+        buffers = EventBuffers(self._pair_events, self._n_pair, self._wall_events,
+                               self._n_wall, self._sample_buffer, self._n_samples)
+        return self._kernel(nsteps, int(self.state.step[0]), self.state.kernel_arrays(),
+                            self.neighbours.kernel_arrays(), walls, buffers, self._work,
+                            self.sample_steps, self._params, self._drive)
+
+    def _drain_events(self) -> None:
+        for buf, count, log in ((self._pair_events, self._n_pair, self._pair_log),
+                                (self._wall_events, self._n_wall, self._wall_log),
+                                (self._sample_buffer, self._n_samples, self._sample_log)):
+            k = int(count[0])
+            if k:
+                log.append(buf[:k].copy())
+                count[0] = 0
+
+    # ------------------------------------------------------------------ observables
+    @property
+    def samples(self) -> np.ndarray:
+        """(k, 3): time [s], sphere-averaged y displacement [m], translational KE [J], every
+        ``sample_interval`` from t = 0."""
+        s = np.concatenate([*self._sample_log, self._sample_buffer[:self._n_samples[0]]])
+        s[:, 1] -= self._mean_y0
+        return s
+
+    def drift_velocity(self, *, since: float = 0.0, blocks: int = 10) -> Estimate:
+        """Mean velocity along y [m/s] (negative: towards -y, the paper's drift) after ``since``."""
+        s = self.samples
+        s = s[s[:, 0] >= since - 0.5 * self.dt]
+        return drift_velocity(s[:, 0], s[:, 1], blocks=blocks)
+
+    @property
+    def wall_events(self) -> np.ndarray:
+        """(k, 7): (particle, first step in contact, first step apart, vx [m/s], vy [m/s],
+        item, other item) of each finished side-wall contact, with the velocity as it ended;
+        the items are the wall segment (s >= 0) or vertex (-1 - v) with the largest and the
+        second-largest overlap in its last step in contact (equal when it touched one), of
+        ``geometry.walls``: ``geometry.contact_faces`` names the face."""
+        return np.concatenate(self._wall_log) if self._wall_log else np.zeros((0, 7))
+
+    @property
+    def pair_events(self) -> np.ndarray:
+        """(k, 4): (i, j, first step in contact, first step apart) of finished contacts."""
+        return np.concatenate(self._pair_log) if self._pair_log else np.zeros((0, 4))
+
+    def post_collision_angles(self, *, since: float = 0.0, by_face: bool = False
+                              ) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+        """[deg] see :func:`observables.post_collision_angles`, of the side-wall contacts that
+        ended after ``since`` [s]. With ``by_face``: (angles, faces), faces the name (of
+        ``geometry.FACES``) of the face each contact ended on (``ChannelGeometry.contact_faces``:
+        the wall item with the largest overlap in the contact's last step in contact)."""
+        ev = self.wall_events
+        ev = ev[ev[:, 2] * self.dt >= since]
+        angles = post_collision_angles(ev)
+        if not by_face:
+            return angles
+        faces = (self.geometry.contact_faces(ev) if self.geometry is not None
+                 else np.zeros(0, dtype="<U6"))
+        return angles, faces
+
+    def contact_durations(self, *, since: float = 0.0) -> np.ndarray:
+        """[s] durations of sphere-sphere contacts that began after ``since``."""
+        ev = self.pair_events
+        ev = ev[ev[:, 2] * self.dt >= since]
+        return contact_durations(ev[:, 2], ev[:, 3], self.dt)
+
+    def wall_contact_durations(self, *, since: float = 0.0) -> np.ndarray:
+        """[s] durations of side-wall contacts that began after ``since``."""
+        ev = self.wall_events
+        ev = ev[ev[:, 1] * self.dt >= since]
+        return contact_durations(ev[:, 1], ev[:, 2], self.dt)
+
+    def mean_contact_duration(self, *, since: float = 0.0) -> Estimate:
+        """Mean duration [s] of the sphere-sphere contacts that began after ``since`` [s], with
+        its standard error."""
+        return mean_estimate(self.contact_durations(since=since))
+
+    def kinetic_energy(self) -> float:
+        """Translational plus rotational kinetic energy [J]."""
+        p = self.scene.particles
+        v, w = self.velocities, self.spins
+        return 0.5 * p.mass * float(np.sum(v * v)) + 0.5 * p.inertia * float(np.sum(w * w))

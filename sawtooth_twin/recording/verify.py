@@ -1,0 +1,91 @@
+"""Replay a twin recording offline through the engine and compare the poses.
+
+The recording holds the scene (metadata ``sawtooth_twin``), the initial drive and every command
+the node received, each at the simulated time it was applied. Driving a fresh :class:`Twin` with
+the same commands at the same steps must give the recorded positions bit for bit: the engine is
+deterministic, and the node adds nothing of its own.
+
+The file is read by the shared reader (``reader.py``): a recording cut short (e.g. by SIGKILL)
+is compared as far as its complete chunks go, with a warning on stderr.
+"""
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..engine.scene import Scene
+from ..ros.commands import CommandRejected
+from ..ros.interface import DRIVE_TOPICS, TOPICS
+from ..ros.twin import Twin, with_drive
+from .reader import Recording, RecordingError
+
+POSES = TOPICS["poses"].type_name
+# the command a recorded drive topic carries, by the end of its name (any namespace)
+COMMANDS = {"/" + TOPICS[name].name: name for name in DRIVE_TOPICS}
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """frames compared; commands replayed (rejected: refused again, as by the node); the largest
+    position difference [m] over all frames (0.0 when the twin is reproduced exactly);
+    recovered: the file had no summary (cut short) and was read record by record."""
+    frames: int
+    commands: int
+    rejected: int
+    max_difference: float
+    recovered: bool = False
+
+
+def reproduce(path: str | Path) -> Comparison:
+    """Drive the engine with the recorded commands and compare every recorded PoseArray.
+    RecordingError (one line) when the file cannot be read or holds no twin recording."""
+    with Recording(path) as rec:
+        poses = [t for t, schema in rec.index.topics().items() if schema == POSES]
+        if rec.index.counts is not None and rec.index.message_count(poses) == 0:
+            what = (f"was cut short (no summary) after {rec.index.records} complete records, "
+                    "before any complete PoseArray frame" if rec.cut_short
+                    else "holds no PoseArray frame")
+            raise RecordingError(f"{rec.path} {what}: nothing to compare")
+        meta = rec.metadata()
+        try:
+            text = meta["scene_yaml"]
+            amplitude, frequency = float(meta["amplitude"]), float(meta["frequency"])
+            rate = float(meta["publish_rate"])
+        except (KeyError, ValueError) as exc:
+            raise RecordingError(f"{rec.path}: the sawtooth_twin metadata lacks or garbles "
+                                 f"{exc}: not a recording of this twin node") from None
+        scene = with_drive(Scene.from_yaml_text(text, source=f"{rec.path} metadata"),
+                           amplitude, frequency)
+        twin = Twin(scene, publish_rate=rate, drift_window=1.0)
+        commands_of = {t: name for t, schema in rec.index.topics().items()
+                       for suffix, name in COMMANDS.items()
+                       if t.endswith(suffix) and schema == TOPICS[name].type_name}
+        topics = poses + list(commands_of)
+        warning = rec.cut_warning(topics, doing="comparing")
+        if warning:
+            print(warning, file=sys.stderr, flush=True)
+        frames = commands = rejected = 0
+        worst = 0.0
+        last = -1
+        for schema, channel, message, msg in rec.messages(topics):
+            if message.log_time < last:   # file order (a cut file) is the node's time order
+                raise RecordingError(f"{rec.path}: {channel.topic} at {message.log_time} ns "
+                                     f"comes after a message at {last} ns; cannot re-run it")
+            last = message.log_time
+            # a message logged at t belongs to step t / dt (a command applies from there on)
+            twin.sim.run_steps(message.log_time // twin.dt_ns - twin.sim.step_count)
+            if channel.topic in commands_of:
+                commands += 1
+                try:
+                    twin.command(commands_of[channel.topic], msg.data)
+                except CommandRejected:
+                    rejected += 1
+            else:
+                recorded = np.array([[p.position.x, p.position.y] for p in msg.poses])
+                worst = max(worst, float(np.max(np.abs(recorded - twin.sim.positions))))
+                frames += 1
+    return Comparison(frames=frames, commands=commands, rejected=rejected, max_difference=worst,
+                      recovered=rec.recovered)
