@@ -1,10 +1,15 @@
 """What tests share besides fixtures: the repository's root, the paper's Table I steel spheres
 (radius, density, mass and contact constants, the numbers the physics checks are written
-against) and a minimal scene dict. Plain values and one builder, imported by the tests that
+against), a minimal scene dict and a recorder killed by SIGKILL. Plain values and one builder, imported by the tests that
 need them at import time (parametrize lists, module constants) as well as in their bodies."""
 from __future__ import annotations
 
 import copy
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -29,3 +34,30 @@ def scene_dict(**blocks) -> dict:
         else:
             d[key] = copy.deepcopy(value)
     return d
+
+
+def kill_writer_when(script: Path, path: Path, done, *, timeout: float) -> int:
+    """Run ``script path`` with this tree's code (it prints its recorder's flushed-chunk count
+    after every write), SIGKILL it once ``done(flushed, seconds since the first flush)`` holds,
+    and return the last count. Fails if the writer dies, or does not get there within
+    ``timeout`` [s] (start-up included)."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(  # this tree's code, not an install
+        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    proc = subprocess.Popen([sys.executable, str(script), str(path)], stdout=subprocess.PIPE,
+                            text=True, cwd=ROOT, env=env)
+    try:
+        flushed, first, give_up = 0, None, time.monotonic() + timeout
+        while not done(flushed, 0.0 if first is None else time.monotonic() - first):
+            line = proc.stdout.readline()  # one line per write: never blocks long
+            assert line, f"writer died (status {proc.poll()})"
+            flushed = int(line)
+            if flushed > 0 and first is None:
+                first = time.monotonic()
+            assert time.monotonic() < give_up, f"the writer got to {flushed} flushes only"
+        os.kill(proc.pid, signal.SIGKILL)
+    finally:
+        proc.kill()
+        proc.wait()
+        proc.stdout.close()
+    assert proc.returncode == -signal.SIGKILL
+    return flushed

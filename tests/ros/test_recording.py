@@ -6,9 +6,6 @@ from __future__ import annotations
 
 import array
 import json
-import os
-import signal
-import subprocess
 import sys
 import textwrap
 import time
@@ -40,7 +37,7 @@ from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
 from sawtooth_twin.ros.recorder import McapRecorder, message_definition, qos_metadata, type_hash
-from tests.support import ROOT
+from tests.support import kill_writer_when
 
 pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
 
@@ -370,25 +367,9 @@ WRITER = textwrap.dedent("""
 def test_sigkilled_writer_leaves_every_flushed_message(tmp_path):
     script, path = tmp_path / "writer.py", tmp_path / "killed.mcap"
     script.write_text(WRITER)
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(  # this tree's code, not an install
-        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])])}
-    proc = subprocess.Popen([sys.executable, str(script), str(path)], stdout=subprocess.PIPE,
-                            text=True, cwd=ROOT, env=env)
-    try:
-        flushed, first, give_up = 0, None, time.monotonic() + 30.0  # start-up included
-        while first is None or time.monotonic() - first < 1.5:  # then write 1.5 s more
-            line = proc.stdout.readline()  # one line per write: never blocks long
-            assert line, f"writer died (status {proc.poll()})"
-            flushed = int(line)
-            if flushed > 0 and first is None:
-                first = time.monotonic()
-            assert time.monotonic() < give_up, "the writer never flushed"
-        os.kill(proc.pid, signal.SIGKILL)
-    finally:
-        proc.kill()
-        proc.wait()
-        proc.stdout.close()
-    assert proc.returncode == -signal.SIGKILL
+    # start-up included; then write 1.5 s more after the first flush
+    flushed = kill_writer_when(script, path, lambda n, since_first: n > 0 and since_first > 1.5,
+                               timeout=30.0)
     assert flushed > 10
 
     values, footer_seen = [], False

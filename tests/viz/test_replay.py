@@ -3,14 +3,11 @@ cut short, with the twin's McapRecorder killed by SIGKILL or truncated on purpos
 read back with rerun's own reader."""
 from __future__ import annotations
 
-import os
 import re
-import signal
 import struct
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +19,7 @@ import msg_adapters as ma
 from sawtooth_twin.cli import main
 from sawtooth_twin.viz.replay import ReplayError, replay
 from sawtooth_twin.viz.sink import ARROW_SECONDS
-from tests.support import ROOT
+from tests.support import ROOT, kill_writer_when
 
 R = 0.006
 N = 5
@@ -388,23 +385,8 @@ def test_sigkilled_recording_replays_every_flushed_frame(tmp_path, capsys):
     positions, the radius comes from the metadata written at the start, recovered is True."""
     script, path = tmp_path / "writer.py", tmp_path / "killed.mcap"
     script.write_text(KILLED_WRITER)
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
-        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])])}
-    proc = subprocess.Popen([sys.executable, str(script), str(path)], stdout=subprocess.PIPE,
-                            text=True, cwd=ROOT, env=env)
-    try:
-        flushed, give_up = 0, time.monotonic() + 60.0   # start-up included
-        while flushed < 12:                    # several timed flushes, i.e. several chunks
-            line = proc.stdout.readline()      # one line per write: never blocks long
-            assert line, f"writer died (status {proc.poll()})"
-            flushed = int(line)
-            assert time.monotonic() < give_up, "the writer never flushed"
-        os.kill(proc.pid, signal.SIGKILL)
-    finally:
-        proc.kill()
-        proc.wait()
-        proc.stdout.close()
-    assert proc.returncode == -signal.SIGKILL
+    # several timed flushes, i.e. several chunks; start-up included
+    flushed = kill_writer_when(script, path, lambda n, _: n >= 12, timeout=60.0)
 
     from rerun.chunk import McapReader as RerunMcapReader  # an independent recovery
     info = RerunMcapReader(path, recover=True).info()
