@@ -5,6 +5,8 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, Simulator
+from sawtooth_twin.engine.channels import SawtoothChannel
+from sawtooth_twin.engine.geometry import channel_geometry
 from sawtooth_twin.engine.kernels.contact import hertz_energy, hertz_force
 from tests.support import MASS, TABLE_I, R, scene_dict
 
@@ -102,8 +104,6 @@ def test_undamped_gas_conserves_energy(rng, method, bound):
 def test_undamped_sawtooth_conserves_energy(rng):
     """Walls with corners and tips: every vertex contact is counted once, and the wall force
     is conservative (energy bound with the independent brute-force energy above)."""
-    from sawtooth_twin.engine.channels import SawtoothChannel
-    from sawtooth_twin.engine.geometry import channel_geometry
     ch = SawtoothChannel(cells=3, passage_width=0.016, depth=0.03, beta=math.radians(72))
     geom = channel_geometry(ch, R)
     pos = geom.all_sites()[rng.choice(geom.capacity, 30, replace=False)]

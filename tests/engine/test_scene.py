@@ -5,6 +5,9 @@ import numpy as np
 import pytest
 
 from sawtooth_twin import Scene, SceneError, Simulator
+from sawtooth_twin.engine.scene import MAX_CELLS, ContactLaw, Drive, Integrator
+from sawtooth_twin.resources import load_yaml
+from sawtooth_twin.studies.spec import apply_changes
 from tests.support import ROOT, R, scene_dict
 
 CONTACTS = {"particle": {"k_n": 1e4, "gamma_n": 5e3}, "wall": {"k_n": 1e4, "gamma_n": 1.3e4}}
@@ -96,9 +99,6 @@ STANDARD = ROOT / "config" / "scenes" / "standard.yaml"
 
 def standard_with(**changes) -> dict:
     """The standard scene as a dict, with dotted keys set (None deletes)."""
-    from sawtooth_twin.resources import load_yaml
-    from sawtooth_twin.studies.spec import apply_changes
-
     return apply_changes(load_yaml(STANDARD.read_text(), source="standard"), changes)
 
 
@@ -150,8 +150,6 @@ def test_engine_limits_are_refused_naming_key_and_bound(changes, words):
 def test_with_changes_checks_the_same_bounds():
     """Dataclasses given to with_changes (the twin's drive commands, cli overrides) meet the
     same bounds as parsed values."""
-    from sawtooth_twin.engine.scene import ContactLaw, Drive, Integrator
-
     scene = Scene.from_yaml(STANDARD)
     for block, words in ((dict(drive=Drive(amplitude=1e30, frequency=5.0)), "drive.amplitude"),
                          (dict(drive=Drive(amplitude=0.005, frequency=math.nan)),
@@ -170,8 +168,6 @@ def test_with_changes_checks_the_same_bounds():
 
 def test_the_largest_corridor_builds_quickly_enough_to_run():
     """MAX_CELLS standard cells: the wall lookup is built in O(items); the kernel runs."""
-    from sawtooth_twin.engine.scene import MAX_CELLS
-
     scene = Scene.from_dict(standard_with(**{"channel.cells": MAX_CELLS, "particles.fill": 0.05}))
     sim = Simulator(scene)
     sim.run_steps(5)
@@ -182,7 +178,6 @@ def test_the_largest_corridor_builds_quickly_enough_to_run():
 def test_fill_places_up_to_full_packing():
     scene = Scene.from_dict(scene_dict(particles={"fill": 1.0}, contacts=CONTACTS,
                                        channel=CHANNEL))
-    from sawtooth_twin import Simulator
     sim = Simulator(scene)
     assert scene.particles.count == sim.geometry.capacity
     pos = sim.positions

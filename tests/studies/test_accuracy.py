@@ -11,6 +11,7 @@ from dataclasses import fields
 
 import numpy as np
 import pytest
+import yaml
 
 from sawtooth_twin import Scene, SimulationUnstable, Simulator
 from sawtooth_twin.cli import main
@@ -19,7 +20,7 @@ from sawtooth_twin.studies.accuracy import analysis, cases, report
 from sawtooth_twin.studies.accuracy.run import run_studies
 from sawtooth_twin.studies.spec import apply_changes
 from tests.reference import undamped_hertz_duration
-from tests.support import MASS, TABLE_I, R
+from tests.support import MASS, ROOT, TABLE_I, R
 
 DTS = {"gear5": [1e-6, 1.6e-5], "verlet": [1e-6, 1.6e-5]}
 
@@ -234,8 +235,6 @@ def test_report_files_read_back(tmp_path):
 
 @pytest.mark.dask
 def test_sweep_fast_runs_the_concluded_integrator(tmp_path):
-    import yaml
-
     spec = tmp_path / "tiny.yaml"
     spec.write_text(yaml.safe_dump({"scene": copy.deepcopy(small_scene()), "seeds": 1,
                                     "run": {"duration": 0.05}}))
@@ -269,8 +268,6 @@ def test_accuracy_command_refuses_bad_budgets(capsys):
 
 def test_fast_integrator_is_the_committed_conclusion():
     """FAST_INTEGRATOR must follow docs/accuracy when the study is rerun."""
-    from tests.support import ROOT
-
     path = ROOT / "docs" / "accuracy" / "accuracy.csv"
     if not path.exists():
         pytest.skip("no committed accuracy study")

@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from sawtooth_twin import Scene
+from sawtooth_twin.cli import main
 from sawtooth_twin.engine.limits import check_scene
 from sawtooth_twin.studies import paper
 from sawtooth_twin.studies.protocol import run_one
@@ -113,7 +114,6 @@ def test_missing_csvs_are_listed_not_invented(tmp_path, capsys):
     assert pngs == []
     assert "no fig2.csv" in (tmp_path / "summary.md").read_text()
     assert any("no fig5.csv" in line for line in lines)
-    from sawtooth_twin.cli import main
     assert main(["figures", "--data", str(tmp_path), "--only", "fig9"]) == 2
     assert "unknown figure fig9" in capsys.readouterr().err
 

@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 
 from sawtooth_twin import Scene, SceneError, SimulationUnstable, Simulator
 from sawtooth_twin.cli import main
@@ -268,8 +269,6 @@ def scheduler():
 
 @pytest.mark.dask
 def test_failures_are_rows_and_resume_redoes_only_missing_runs(tmp_path, scheduler):
-    import yaml
-
     spec_file = tmp_path / "failing.yaml"
     spec_file.write_text(yaml.safe_dump(spec(grid={"particles.fill": [0.2, 1.5],
                                                    "contacts.wall.k_n": [1e4, 1e9]},
