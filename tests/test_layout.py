@@ -21,13 +21,12 @@ SHARED = {"sawtooth_twin", "sawtooth_twin.errors", "sawtooth_twin.checks",
           "sawtooth_twin.resources"}
 ALLOWED = {
     "engine": set(),
-    "msg_adapters": set(),
     "studies": {"engine"},
-    "ros": {"engine", "msg_adapters"},
-    "recording": {"engine", "ros", "msg_adapters"},
-    "viz": {"engine", "ros", "recording", "msg_adapters"},
-    "cli": {"engine", "ros", "recording", "viz", "studies", "msg_adapters"},
-}
+    "ros": {"engine"},
+    "recording": {"engine", "ros"},
+    "viz": {"engine", "ros", "recording"},
+    "cli": {"engine", "ros", "recording", "viz", "studies"},
+}  # msg_adapters, a top-level package beside sawtooth_twin, is checked on its own below
 
 
 def module_name(path: Path, root: Path = PACKAGE) -> str:
@@ -163,6 +162,27 @@ def test_the_layers_depend_one_way():
             if t not in SHARED and other != own and other not in ALLOWED[own]:
                 wrong.append(f"{module} imports {t}")
     assert not wrong, "; ".join(wrong)
+
+
+def test_msg_adapters_import_nothing_of_the_twin_and_the_engine_no_msg_adapters():
+    """msg_adapters only converts arrays and messages; the engine knows no ROS message."""
+    pure = [(p, t) for p in (ROOT / "msg_adapters").rglob("*.py")
+            for t in imported_names(p) if t.split(".")[0] == "sawtooth_twin"]
+    assert not pure, f"msg_adapters imports the twin: {pure}"
+    ros_free = [(p, t) for p in (PACKAGE / "engine").rglob("*.py")
+                for t in imported_names(p) if t.split(".")[0] in ("msg_adapters", "rclpy")]
+    assert not ros_free, f"the engine imports ROS: {ros_free}"
+
+
+def imported_names(path: Path) -> list[str]:
+    """Every absolute module name ``path`` imports (relative imports stay in its package)."""
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            out += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            out.append(node.module)
+    return out
 
 
 def test_shared_modules_import_no_layer():

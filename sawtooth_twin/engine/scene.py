@@ -173,7 +173,6 @@ BOUNDS: dict[str, Bound] = {
 
 
 READ = Reader(BOUNDS)  # reads every number of a scene against BOUNDS
-bound_of = READ.bound_of
 check_bound = READ.check
 
 

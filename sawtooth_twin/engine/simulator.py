@@ -247,11 +247,6 @@ class Simulator:
         return self._drive
 
     @property
-    def drive_array(self) -> np.ndarray:
-        """(4,) :attr:`drive_terms` as an array (amplitude, omega, phase, step; a copy)."""
-        return np.array(self._drive, dtype=np.float64)
-
-    @property
     def drive(self) -> Drive | None:
         """The drive as last set (amplitude [m], frequency [Hz]); None without a drive block."""
         return self.scene.drive
@@ -392,14 +387,26 @@ class Simulator:
     def samples(self) -> np.ndarray:
         """(k, 3): time [s], sphere-averaged y displacement [m], translational KE [J], every
         ``sample_interval`` from t = 0."""
-        s = np.concatenate([*self._sample_log, self._sample_buffer[:self._n_samples[0]]])
+        return self.samples_since(-np.inf)
+
+    def samples_since(self, since: float) -> np.ndarray:
+        """The rows of :attr:`samples` from time ``since`` [s] on (to half a step). Only the
+        logged chunks that reach that far back are joined, so a short window of a long run
+        (the twin's drift, every frame) costs the window, not the run."""
+        cut = since - 0.5 * self.dt
+        parts = [self._sample_buffer[:self._n_samples[0]]]
+        for chunk in reversed(self._sample_log):
+            if len(parts[-1]) and parts[-1][0, 0] < cut:
+                break  # the parts taken already reach back past the window
+            parts.append(chunk)
+        s = np.concatenate(parts[::-1])
+        s = s[s[:, 0] >= cut]
         s[:, 1] -= self._mean_y0
         return s
 
     def drift_velocity(self, *, since: float = 0.0, blocks: int = 10) -> Estimate:
         """Mean velocity along y [m/s] (negative: towards -y, the paper's drift) after ``since``."""
-        s = self.samples
-        s = s[s[:, 0] >= since - 0.5 * self.dt]
+        s = self.samples_since(since)
         return drift_velocity(s[:, 0], s[:, 1], blocks=blocks)
 
     @property

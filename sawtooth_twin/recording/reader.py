@@ -1,5 +1,5 @@
 """Reading a twin recording (MCAP), complete or cut short: the one reader that ``replay``,
-``verify`` (``reproduce.py``), ``recover`` and the demo share.
+``verify``, ``recover`` and the demo share.
 
 A cleanly closed file is read through its summary (indexed, messages in log-time order). A file
 without a valid footer and summary -- a recording cut short, e.g. by SIGKILL, which the recorder
@@ -29,7 +29,7 @@ from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"     # the first and last 8 bytes of every complete MCAP file (spec)
-METADATA_NAME = "sawtooth_twin"   # the node's metadata record (recording.py)
+METADATA_NAME = "sawtooth_twin"   # the node's metadata record (ros/recorder.py)
 
 # What mcap raises on a record it cannot parse (junk, or bytes that stop mid-record).
 _READ_ERRORS = (McapError, EOFError, ValueError, OSError, struct.error)

@@ -62,8 +62,7 @@ class ShakerCommander(Node):
 def main(args: list[str] | None = None) -> int:
     """Console script ``shaker_commander``."""
     return run("shaker_commander", ShakerCommander,
-                        until_finished=lambda node: node.exit_when_done, args=args,
-                        refused=(SceneError,))
+               until_finished=lambda node: node.exit_when_done, args=args, refused=(SceneError,))
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ several rigs in one domain also remap ``/clock`` into their namespace (``-r /clo
 for every node of the rig, sim-time nodes included). Diagnostics carry the node's fully
 qualified name as status name and its namespace as hardware id; ``frame_id`` names the frame.
 With ``record`` set, every message it publishes and every command it receives goes to an MCAP
-file in rosbag2's conventions (``recording.py``), log time = simulated time.
+file in rosbag2's conventions (``ros/recorder.py``), log time = simulated time.
 
 Parameters: every float parameter also takes an integer (``-p duration:=5``), at start and at
 run time. A value out of range at start ends the node with exit status 2 and one line naming
@@ -501,8 +501,7 @@ def main(args: list[str] | None = None) -> int:
     or SIGTERM (recording closed), 2 when a parameter, the scene or the recording cannot
     start (one line on stderr)."""
     return run("twin_node", TwinNode, until_finished=lambda node: True, args=args,
-                        refused=(SceneError, SimulationUnstable, FileExistsError,
-                                 FileNotFoundError))
+               refused=(SceneError, SimulationUnstable, FileExistsError, FileNotFoundError))
 
 
 if __name__ == "__main__":

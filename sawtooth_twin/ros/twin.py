@@ -2,7 +2,7 @@
 
 The node (``node.py``) only converts what this class returns into messages and back; every rule
 about time, commands and failure lives here, so it is tested without a ROS graph and an offline
-replay (``reproduce.py``) follows exactly the same rules.
+replay (``recording/verify.py``) follows exactly the same rules.
 
 Time: the twin's clock is an integer number of nanoseconds, ``epoch_ns`` (the clock at the last
 reset) plus the simulator's steps times dt, so stamps are exact and never go back, not even

@@ -466,7 +466,8 @@ def _amplitude_figure(points: list[Point], png: Path, title: str) -> tuple[Path,
         lines += [row((f"{p.phi:.3g}", f"{1e3 * p.values['drive.amplitude']:g}", _mm(p.drift),
                        _mm(p.drift_se), f"{p.complete}/{p.seeds}")) for p in series]
         top = max(series, key=lambda p: p.drift)
-        lines.append(f"| | maximum at **{1e3 * top.values['drive.amplitude']:g} mm** | | | |")
+        lines.append(row(("", f"maximum at **{1e3 * top.values['drive.amplitude']:g} mm**", "",
+                          "", "")))
     half = 0.5 * points[0].passage_width * 1e3
     ax.axvline(half, ls="--", color="grey", lw=0.8)
     ax.annotate("half the passage width", (half, 0), textcoords="offset points", xytext=(3, 5),

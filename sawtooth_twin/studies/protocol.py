@@ -39,7 +39,6 @@ from ..errors import SceneError
 from .failures import failure
 from .spec import RunLength, RunTask
 
-STATUSES = ("ok", "unstable", "scene_error", "error")
 # the status of a run that failed, by the kind of its failure (failures.KINDS)
 STATUS_OF = {"refused": "unstable", "diverged": "unstable", "scene": "scene_error",
              "bug": "error"}

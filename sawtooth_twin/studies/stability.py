@@ -37,7 +37,7 @@ from ..engine.limits import check_scene, max_stable_dt
 from ..engine.proximity import closest_pair
 from ..engine.scene import Scene
 from ..engine.simulator import Simulator
-from .failures import failure
+from .failures import failure, one_line
 from .markdown import table
 from .spec import apply_changes, scene_data
 
@@ -185,17 +185,22 @@ def max_overlaps(sim) -> tuple[float, float]:
 OUTCOME_OF = {"scene": "refused", "refused": "refused", "diverged": "diverged", "bug": "failed"}
 
 
+def _identity(case: Case) -> dict[str, str]:
+    """The Result fields that name a case (its changes as JSON)."""
+    return {"case": case.name, "asked": case.asked, "expected": case.expected,
+            "note": case.note, "changes": json.dumps(dict(case.changes), default=repr)}
+
+
 def run_case(case: Case, base: Mapping[str, Any], *,
              make_simulator: Callable[..., Simulator] = Simulator) -> Result:
     """Run one case in this process and classify it (never raises). ``make_simulator``
     builds the run from (scene, check=...): the Simulator, or for a test one that fails the
     way no guard should let it."""
     t0 = time.perf_counter()
-    out = {"case": case.name, "asked": case.asked, "expected": case.expected, "note": case.note,
-           "changes": json.dumps(dict(case.changes), default=repr)}
+    out = _identity(case)
 
     def done(outcome: str, message: str, **more: Any) -> Result:
-        return Result(outcome=outcome, message=" ".join(str(message).split()),
+        return Result(outcome=outcome, message=one_line(message),
                       wall_time=time.perf_counter() - t0, **out, **more)
 
     sim, started = None, False
@@ -205,7 +210,7 @@ def run_case(case: Case, base: Mapping[str, Any], *,
         if case.checked:
             check_scene(scene)
         started = True  # from here a SimulationUnstable is a run-time guard's
-        sim = make_simulator(scene, check=case.checked)
+        sim = make_simulator(scene, check=False)  # checked above when the case asks for it
         overlap_p, overlap_w, vmax, finite = *max_overlaps(sim), 0.0, True
         steps = round(case.duration / sim.dt)
         for k in range(1, SAMPLES + 1):
@@ -251,8 +256,7 @@ def run_guarded(case: Case, base: Mapping[str, Any] | None = None, *,
     proc = ctx.Process(target=_child, args=(send, case, base), daemon=True)
     proc.start()
     send.close()
-    common = dict(case=case.name, asked=case.asked, expected=case.expected, note=case.note,
-                  changes=json.dumps(dict(case.changes), default=repr))
+    common = _identity(case)
     try:
         if recv.poll(timeout):
             return recv.recv()

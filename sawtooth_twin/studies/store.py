@@ -39,13 +39,14 @@ def prepare_csv(path: Path, fieldnames: Sequence[str], *, addable: Collection[st
     cells empty (not measured), so its runs resume."""
     path.parent.mkdir(parents=True, exist_ok=True)
     header = _csv_text(fieldnames)
-    text = path.read_text() if path.exists() else ""
+    original = path.read_text() if path.exists() else ""
+    text = original
     if not text.endswith("\n"):
         text = text[:text.rfind("\n") + 1]  # drops a partial line (or a partial header)
     if not text:
         path.write_text(header + "\n")
         return set()
-    if text != path.read_text():
+    if text != original:
         path.write_text(text)
     rows = list(csv.reader(io.StringIO(text)))
     gained = [c for c in fieldnames if c not in rows[0]]

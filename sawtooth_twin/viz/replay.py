@@ -1,6 +1,6 @@
 """Replay an MCAP recorded by the twin node into rerun (an .rrd file and/or a live viewer).
 
-The recording contract (rosbag2 conventions, independent of rclpy): profile ``ros2``, schemas
+The recording contract (rosbag2 conventions; the file is read without a ROS graph): profile ``ros2``, schemas
 ``ros2msg``, messages ``cdr``; a message's log time is its *simulated* time in ns; topics are
 fully qualified, possibly under a namespace ``<ns>``:
 
@@ -265,7 +265,7 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
         if "scene_yaml" in meta:
             sink.scene(meta["scene_yaml"])
         entity_of = {t: e for e, t in topics.scalars.items()}
-        frames, times = 0, []
+        frames, t_first, t_last = 0, None, None  # [ns] the span (memory stays bounded)
         messages = recording.messages(_wanted(topics))
         try:
             with tqdm(total=total or None, unit="msg", disable=not progress, mininterval=0.5,
@@ -276,7 +276,8 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
                     if topic == topics.markers:      # static: not part of the time span
                         sink.lines(_decoded(ma.marker_lines, _line_markers(msg), topic, t))
                         continue
-                    times.append(t)
+                    t_first = t if t_first is None else min(t_first, t)
+                    t_last = t if t_last is None else max(t_last, t)
                     if topic == topics.cloud:
                         try:
                             sink.spheres(t, _decoded(ma.cloud_arrays, msg, topic, t))
@@ -294,7 +295,7 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
     if frames == 0:
         raise ReplayError(f"{topics.cloud} in {path} has no messages: nothing to replay")
     return ReplaySummary(frames=frames, entities=tuple(sorted(sink.logged)),
-                         t_start=min(times) * 1e-9, t_end=max(times) * 1e-9,
+                         t_start=t_first * 1e-9, t_end=t_last * 1e-9,
                          namespace=topics.namespace, rrd=rrd_path, recovered=index.recovered)
 
 

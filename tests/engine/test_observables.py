@@ -58,3 +58,10 @@ def test_samples_are_the_sphere_mean_displacement_and_kinetic_energy():
         assert s[2] == pytest.approx(0.5 * sim.scene.particles.mass * np.sum(v * v), rel=1e-12)
     t = sim.samples[:, 0]
     assert len(t) == 16 and np.allclose(np.diff(t), 0.01)
+    # a window is exactly that tail of the samples, at the run calls' chunk boundaries too
+    for since in (-1.0, 0.0, 0.04, 0.05, 0.1, 0.135, 0.15, 1.0):
+        tail = sim.samples[sim.samples[:, 0] >= since - 0.5 * sim.dt]
+        assert np.array_equal(sim.samples_since(since), tail)
+    tail = sim.samples[sim.samples[:, 0] >= 0.1 - 0.5 * sim.dt]  # 6 samples, 3 run calls
+    assert sim.drift_velocity(since=0.1).mean == pytest.approx(
+        (tail[-1, 1] - tail[0, 1]) / (tail[-1, 0] - tail[0, 0]), rel=1e-12)

@@ -180,6 +180,8 @@ def test_packings_are_kept_on_disk_and_checked_when_read(own_cache):
         else:
             files[0].write_bytes(damage)
         packing.forget_packings()
+        for refusal in packing.cache_dir().glob("*.txt"):  # so only a search can refuse
+            refusal.unlink()
         with pytest.raises(SceneError, match="work budget of 0 terms"):  # not read: searched
             packing.swelling_packing(SMALL_CELL, R, what="the small cell", advice="-", budget=0)
         assert np.array_equal(packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL)),
@@ -198,3 +200,7 @@ def test_a_cell_over_the_work_budget_is_refused_and_the_refusal_kept(own_cache):
     packing.forget_packings()
     with pytest.raises(SceneError, match=r"work budget.*\(kept\)"):  # read, not searched again
         packing.swelling_packing(SMALL_CELL, R, **ask)
+    # once a default budget has packed the cell, the stored packing wins over that refusal
+    found = packing.cell_packing(SMALL_CELL, R, clearance_fn(SMALL_CELL))
+    packing.forget_packings()
+    assert np.array_equal(packing.swelling_packing(SMALL_CELL, R, **ask), found)

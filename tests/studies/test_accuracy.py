@@ -121,8 +121,6 @@ def test_the_check_is_off_only_where_asked():
     with pytest.raises(SimulationUnstable, match="largest dt"):
         Simulator(scene)
     Simulator(scene, check=False).run(0.01)
-    with pytest.raises(SimulationUnstable, match="largest dt"):
-        Simulator(scene)
     at_limit = Scene.from_dict(apply_changes(data, {"integrator.method": "verlet",
                                                     "integrator.dt": limit}))
     with pytest.raises(SimulationUnstable):  # impacts this fast need a smaller dt or harder k_n

@@ -435,11 +435,21 @@ def _cache_key(ch: Channel, radius: float) -> str:
 
 def _load(path: Path, ch: Channel, radius: float, budget: float
           ) -> tuple[np.ndarray | None, str] | None:
-    """A stored result, checked again (a damaged file is ignored), or None."""
+    """A stored result, checked again (a damaged file is ignored), or None. A valid packing
+    wins over a refusal stored for this budget (a larger budget may have found it since)."""
+    sites = _load_sites(path, ch, radius)
+    if sites is not None:
+        return sites, ""
     try:
         refused = _refusal_path(path, budget)
-        if refused.is_file():
-            return None, refused.read_text()
+        return (None, refused.read_text()) if refused.is_file() else None
+    except OSError:
+        return None
+
+
+def _load_sites(path: Path, ch: Channel, radius: float) -> np.ndarray | None:
+    """The packing stored at ``path`` if it is one (read-only), else None."""
+    try:
         if not path.is_file():
             return None
         sites = np.load(path, allow_pickle=False)
@@ -452,7 +462,7 @@ def _load(path: Path, ch: Channel, radius: float, budget: float
     if packing_violation(sites, ch.cell_length, radius, lambda q: wall_clearance(ch, walls, q)):
         return None
     sites.setflags(write=False)
-    return sites, ""
+    return sites
 
 
 def _store(path: Path, result: tuple[np.ndarray | None, str], budget: float) -> None:

@@ -44,9 +44,8 @@ if not os.environ.get("NUMBA_CACHE_DIR"):
 def kernel(fn: Callable | None = None, *, cache: bool = True) -> Callable:
     """Compile ``fn`` with the project's flags (use for every numba function); as
     ``kernel(cache=False)``, a decorator that compiles without the disk cache."""
-    if fn is None:
-        return lambda f: numba.njit(**{**JIT_OPTIONS, "cache": cache})(f)
-    return numba.njit(**{**JIT_OPTIONS, "cache": cache})(fn)
+    compile_ = numba.njit(**{**JIT_OPTIONS, "cache": cache})
+    return compile_ if fn is None else compile_(fn)
 
 
 def inline_kernel(fn: Callable) -> Callable:

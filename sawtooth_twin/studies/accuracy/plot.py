@@ -9,7 +9,7 @@ from typing import Sequence
 import numpy as np
 
 from ...engine.integrators import METHODS
-from ..plotting import pyplot
+from ..plotting import pyplot, save
 from .analysis import Row
 from .cases import RESOLVED_SIGMAS, STUDIES, TOLERANCE, fmt_dt
 
@@ -30,11 +30,7 @@ def write_plot(rows: Sequence[Row], path: str | Path) -> Path:
         ax.xaxis.set_minor_formatter(plt.NullFormatter())
         ax.grid(True, which="both", alpha=0.25)
         ax.legend(fontsize=7, loc="best")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, Path(path))
 
 
 def _annotate(ax, xs, ys, dts, colour) -> None:

@@ -149,6 +149,7 @@ def write_markdown(rows: Sequence[Row], path: str | Path, *, command: str, wall_
         cd = {(r.method, r.dt): r for r in rows if r.study == "c" and
               r.quantity == "contact_duration"}
         ref = next((r for r in c if r.note.startswith("the reference")), c[0])
+        spread = run_spread(rows)
         lines += [
             "## (c) Drift speed of the standard scene",
             "",
@@ -156,7 +157,7 @@ def write_markdown(rows: Sequence[Row], path: str | Path, *, command: str, wall_
             f"{drift.duration:g} s of which the first {drift.warmup:g} s are left out. Reference: "
             f"{ref.method} at {fmt_dt(ref.dt)} s, drift {1e3 * ref.value:.2f} +- "
             f"{1e3 * ref.reference_stderr:.2f} mm/s. One run's drift scatters by "
-            f"{1e3 * run_spread(rows):.2f} mm/s ({100 * run_spread(rows) / abs(ref.value):.1f}"
+            f"{1e3 * spread:.2f} mm/s ({100 * spread / abs(ref.value):.1f}"
             " % of the reference; standard deviation pooled over every finished checked "
             "setting), so a setting's mean has the standard error spread / sqrt(seeds), and a "
             "difference combines the setting's and the reference's; the columns *drift* show "
