@@ -1,5 +1,6 @@
 """Scene files: YAML number traps, defaults, and a clear SceneError for every bad input."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -157,7 +158,12 @@ def test_with_changes_checks_the_same_bounds():
                          (dict(wall_contacts=ContactLaw(k_n=1e308, gamma_n=0.0)),
                           "contacts.wall.k_n"),
                          (dict(integrator=Integrator(method="gear5", dt=0.01)),
-                          "frequency x dt")):
+                          "frequency x dt"),
+                         (dict(channel=replace(scene.channel, alpha=scene.channel.beta + 0.1)),
+                          "channel.alpha_deg"),
+                         (dict(channel=replace(scene.channel, beta=math.radians(90.0))),
+                          "channel.beta_deg"),
+                         (dict(channel=replace(scene.channel, shift=1.5)), "channel.shift")):
         with pytest.raises(SceneError, match=words.replace(".", r"\.")):
             scene.with_changes(**block)
     sim = Simulator(scene)

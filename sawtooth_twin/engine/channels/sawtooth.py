@@ -90,7 +90,17 @@ class SawtoothChannel(Channel):
         return "channel.depth, beta_deg or alpha_deg: L = depth (tan beta + tan alpha)"
 
     def check(self, radius: float) -> None:
-        """The passage wider than a sphere, one cell at most MAX_CELL_AREAS sphere areas."""
+        """The angles and the shift in range (also for a channel built in code, which no
+        parser read), the passage wider than a sphere, one cell at most MAX_CELL_AREAS sphere
+        areas."""
+        beta, alpha = math.degrees(self.beta), math.degrees(self.alpha)
+        if not 0.0 < beta <= 89.0:
+            raise SceneError(f"channel.beta_deg = {beta:g} is outside the allowed range (0, 89]")
+        if not 0.0 <= alpha <= beta:
+            raise SceneError(f"channel.alpha_deg = {alpha:g} is outside the allowed range "
+                             f"[0, beta_deg = {beta:g}]")
+        if not 0.0 <= self.shift <= 1.0:
+            raise SceneError(f"channel.shift = {self.shift:g} is outside the allowed range [0, 1]")
         d = 2 * radius
         if self.passage_width <= d:
             raise SceneError(f"channel.passage_width = {self.passage_width:g} m is too narrow "
