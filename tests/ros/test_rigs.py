@@ -196,11 +196,11 @@ def rigs(tmp_path_factory):
 
 
 def running(rigs: Rigs) -> None:
-    """Wait until both rigs publish poses and their followers have a time."""
+    """Wait until both rigs publish poses and diagnostics and their followers have a time."""
     def ready():
         for rig in RIGS:
             assert rigs.programs[rig].poll() is None, rigs.logs[rig].read_text()
-        return all(len(rigs.lab.seen[r].frames) > 10
+        return all(len(rigs.lab.seen[r].frames) > 10 and rigs.lab.seen[r].statuses
                    and rigs.followers[r].get_clock().now().nanoseconds > 0 for r in RIGS)
     wait_for(ready, "both rigs to run")
 
