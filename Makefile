@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export RERUN_TELEMETRY_ENABLED := false
 
-.PHONY: run simulate test bench bench-lammps reproduce venv lock clean
+.PHONY: run run-live simulate test bench bench-lammps reproduce venv lock clean
 
 $(STAMP): requirements.lock setup.py setup.cfg package.xml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -20,6 +20,11 @@ venv: $(STAMP)
 # the twin and a shaker commander over ROS 2, recorded under runs/ and converted for rerun
 run: $(STAMP)
 	$(BIN)/sawtooth-twin demo --scene standard --profile step --duration 12
+
+# the same, at real time, streamed live to a rerun viewer it opens
+run-live: $(STAMP)
+	$(BIN)/sawtooth-twin demo --scene standard --profile step --duration 12 \
+		--real-time-factor 1 --rerun-spawn
 
 # the engine alone: 20 s of the standard scene, its observables and its speed
 simulate: $(STAMP)

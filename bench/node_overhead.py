@@ -9,7 +9,10 @@ medians of the wall time per simulated second:
   engine     Twin.advance(): Simulator.run_steps over the frame's steps, nothing else;
   node       TwinNode.step_frame(): the frame's arrays, the drift window, and publishing
              PoseArray, PointCloud2, Float64, /clock (and /diagnostics once a second);
-  node+mcap  the same with the recording on.
+  node+mcap  the same with the recording on;
+  node+rerun the same streaming live to a rerun server started here (headless, saving to a
+             temporary .rrd: it runs on this machine's cores, as a viewer beside the twin
+             would), the stream's worker thread included.
 No executor spins: the node thread does exactly the work of a frame.
 
 Then (``--pace``, default 20 s; 0 to skip) the twin keeping pace: ``twin_node`` started as a
@@ -21,6 +24,7 @@ more than one period late. Writes docs/benchmarks/node_overhead.{md,json}.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import statistics
@@ -42,6 +46,7 @@ from rclpy.parameter import Parameter  # noqa: E402
 from bench.cpu import cpu_model  # noqa: E402
 from msg_adapters import diagnostic_statuses  # noqa: E402
 from sawtooth_twin.ros.node import TwinNode  # noqa: E402
+from sawtooth_twin.viz.server import serve  # noqa: E402
 
 OUT = ROOT / "docs" / "benchmarks"
 
@@ -58,10 +63,14 @@ def main() -> None:
     print(f"CPU: {cpu}", flush=True)
     rclpy.init()
     tmp = tempfile.TemporaryDirectory()
+    stack = contextlib.ExitStack()
+    server = stack.enter_context(serve(Path(tmp.name) / "live.rrd"))
     common = [Parameter("real_time_factor", value=0.0), Parameter("publish_rate", value=args.rate)]
     nodes = {"node": TwinNode("bench_plain", parameter_overrides=common),
              "node+mcap": TwinNode("bench_rec", parameter_overrides=common + [
-                 Parameter("record", value=f"{tmp.name}/bench.mcap")])}
+                 Parameter("record", value=f"{tmp.name}/bench.mcap")]),
+             "node+rerun": TwinNode("bench_live", parameter_overrides=common + [
+                 Parameter("rerun", value=server.url)])}
     engine = TwinNode("bench_engine", parameter_overrides=common).twin  # same state, no node
     frames = round(args.seconds * args.rate)
 
@@ -98,9 +107,15 @@ def main() -> None:
     lines += [f"| {r['variant']} | {r['wall_per_simulated_s']:.3f} | "
               f"{r['real_time_factor']:.2f} | {100 * r['overhead_vs_engine']:+.1f} % |"
               for r in rows]
+    stream = nodes["node+rerun"].live
     for n in nodes.values():
-        n.destroy_node()
-    result = {"cpu": cpu, "command": command, "overhead": rows}
+        n.destroy_node()   # the live stream sends what it holds, then closes
+    stack.close()
+    live = stream.counts()
+    lines += ["", f"The live stream sent {live.frames_sent} frames and dropped "
+              f"{live.frames_dropped} (queue full, or the viewer not taking them)."]
+    result = {"cpu": cpu, "command": command, "overhead": rows,
+              "live_frames": {"sent": live.frames_sent, "dropped": live.frames_dropped}}
     if args.pace > 0:
         result["pace"] = pace = paced_run(args.pace, args.rate)
         lines += ["", f"Keeping pace: `twin_node` at real_time_factor 1.0, {args.rate:g} Hz, the "

@@ -5,13 +5,15 @@ and back, usable without a running ROS graph. SI units; stamps are integer nanos
 """
 from .cloud import cloud_arrays, cloud_dtype, particle_cloud
 from .diagnostics import LEVELS, Status, diagnostic_array, diagnostic_statuses
+from .drift import drift_of, drift_twist
 from .markers import MarkerLines, channel_markers, marker_lines, marker_polylines
 from .poses import pose_array, pose_array_arrays, pose_array_cdr
 from .stamps import clock_msg, clock_nanoseconds, header_msg, nanoseconds, time_msg
 
 __all__ = [
     "LEVELS", "MarkerLines", "Status", "channel_markers", "clock_msg", "clock_nanoseconds",
-    "cloud_arrays", "cloud_dtype", "diagnostic_array", "diagnostic_statuses", "header_msg",
+    "cloud_arrays", "cloud_dtype", "diagnostic_array", "diagnostic_statuses", "drift_of",
+    "drift_twist", "header_msg",
     "marker_lines", "marker_polylines", "nanoseconds", "particle_cloud", "pose_array",
     "pose_array_arrays", "pose_array_cdr", "time_msg",
 ]

@@ -1,6 +1,7 @@
 """What tests share besides fixtures: the repository's root, the paper's Table I steel spheres
 (radius, density, mass and contact constants, the numbers the physics checks are written
-against), a minimal scene dict and a recorder killed by SIGKILL. Plain values and one builder, imported by the tests that
+against), a minimal scene dict, a recorder killed by SIGKILL and an .rrd read back with
+rerun's own reader. Plain values and one builder, imported by the tests that
 need them at import time (parametrize lists, module constants) as well as in their bodies."""
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -61,3 +63,24 @@ def kill_writer_when(script: Path, path: Path, done, *, timeout: float) -> int:
         proc.stdout.close()
     assert proc.returncode == -signal.SIGKILL
     return flushed
+
+
+def read_rrd(path: Path) -> dict[str, list[tuple[int | None, dict]]]:
+    """entity path -> rows (sim_time [ns] or None for static, {component: values}), read with
+    rerun's own reader (a file a killed server left without its footer too)."""
+    from rerun.chunk import RrdReader  # rerun loads only for the tests that read .rrd files
+
+    out: dict[str, list] = {}
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", "RRD file has no footer")
+        reader = RrdReader(path)
+    for chunk in reader.stream():
+        batch = chunk.to_record_batch()
+        names = [n for n in batch.schema.names if ":" in n]
+        times = (batch.column("sim_time").cast("int64").to_pylist()
+                 if "sim_time" in batch.schema.names else [None] * batch.num_rows)
+        cols = {n: batch.column(n).to_pylist() for n in names}
+        for row, t in enumerate(times):
+            out.setdefault(chunk.entity_path, []).append(
+                (t, {n: cols[n][row] for n in names if cols[n][row] is not None}))
+    return out

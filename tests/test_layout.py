@@ -1,5 +1,5 @@
 """The package's layout as a map: its import graph has no cycle, the layers depend one way
-(engine <- studies; engine <- ros <- viz, recording; cli on top; msg_adapters pure), and an
+(engine <- studies; engine, viz <- ros <- recording; cli on top; msg_adapters pure), and an
 import inside a function says why it is deferred. Read from the sources with ``ast``, so a
 lazily imported dependency counts as much as one at the top of a module."""
 from __future__ import annotations
@@ -21,10 +21,10 @@ SHARED = {"sawtooth_twin", "sawtooth_twin.errors", "sawtooth_twin.checks",
           "sawtooth_twin.resources"}
 ALLOWED = {
     "engine": set(),
+    "viz": set(),     # rerun only: the node streams through it, the replay writes through it
     "studies": {"engine"},
-    "ros": {"engine"},
-    "recording": {"engine", "ros"},
-    "viz": {"engine", "ros", "recording"},
+    "ros": {"engine", "viz"},
+    "recording": {"engine", "ros", "viz"},
     "cli": {"engine", "ros", "recording", "viz", "studies"},
 }  # msg_adapters, a top-level package beside sawtooth_twin, is checked on its own below
 
@@ -151,7 +151,7 @@ def test_the_cycle_check_finds_a_cycle(tmp_path):
 
 
 def test_the_layers_depend_one_way():
-    """engine <- studies; engine <- ros <- viz, recording; cli on top; msg_adapters pure."""
+    """engine <- studies; engine, viz <- ros <- recording; cli on top; msg_adapters pure."""
     wrong = []
     for module, targets in sorted(graph().items()):
         own = layer(module).removeprefix("sawtooth_twin.")
@@ -172,6 +172,9 @@ def test_msg_adapters_import_nothing_of_the_twin_and_the_engine_no_msg_adapters(
     ros_free = [(p, t) for p in (PACKAGE / "engine").rglob("*.py")
                 for t in imported_names(p) if t.split(".")[0] in ("msg_adapters", "rclpy")]
     assert not ros_free, f"the engine imports ROS: {ros_free}"
+    node_free = [(p, t) for p in (PACKAGE / "viz").rglob("*.py")
+                 for t in imported_names(p) if t.split(".")[0] == "rclpy"]
+    assert not node_free, f"viz, which the node streams through, imports rclpy: {node_free}"
 
 
 def imported_names(path: Path) -> list[str]:

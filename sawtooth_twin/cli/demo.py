@@ -57,10 +57,15 @@ def rig_arguments(namespace: str) -> list[str]:
     return (["-r", f"__ns:={namespace}"] if namespace else []) + ["-r", "/clock:=clock"]
 
 
+LIVE_HINT = ("make run-live   (the same demo at real time, streamed to a rerun viewer as it "
+             "runs; headless: sawtooth-twin demo --rerun URL of a rerun server)")
+
+
 def run_demo(*, scene: str, profile: str, duration: float, out: Path,
-             namespace: str = "") -> int:
+             namespace: str = "", rerun: str = "", real_time_factor: float = 0.0) -> int:
     """Run the twin and a shaker commander over ROS 2 for ``duration`` [s], recording into ``out``,
-    then convert the recording for rerun; the exit status."""
+    then convert the recording for rerun; the exit status. ``rerun``: also stream the run live
+    to the rerun viewer at this URL; ``real_time_factor``: 0, as fast as it can."""
     out.mkdir(parents=True, exist_ok=True)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     mcap = out / f"twin-{stamp}.mcap"
@@ -72,8 +77,9 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
     twin = subprocess.Popen(
         [py, "-m", "sawtooth_twin.ros.node", "--ros-args", *rig_arguments(namespace),
          "-p", f"scene:={scene}",
-         "-p", f"duration:={duration}", "-p", f"record:={mcap}", "-p", "real_time_factor:=0.0"],
-        env=env)
+         "-p", f"duration:={duration}", "-p", f"record:={mcap}",
+         "-p", f"real_time_factor:={real_time_factor}",
+         *(["-p", f"rerun:={rerun}"] if rerun else [])], env=env)
     commander = subprocess.Popen(
         [py, "-m", "sawtooth_twin.ros.commander", "--ros-args", *rig_arguments(namespace),
          "-p", f"profile:={profile}",
@@ -90,11 +96,12 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
         print(f"sawtooth-twin demo: the twin exited with status {status}", file=sys.stderr)
         return status
 
-    from ..viz.replay import replay  # rerun loads only for the demo
+    from ..recording.replay import replay  # rerun loads only for the demo
     rrd = mcap.with_suffix(".rrd")
     replay(mcap, rrd=rrd, progress=False)
     times, drift, commands = drift_series(mcap)
     print(f"\nrecording  {mcap}\nrerun      {rrd}   (view: rerun {rrd})")
+    print(f"live       streamed to {rerun}" if rerun else f"live       {LIVE_HINT}")
     print(f"domain     ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, commands received: "
           + ", ".join(f"{name} {value:g} at {t:.3f} s" for t, name, value in commands))
     # the drift just before each change of drive, and at the end
@@ -118,7 +125,27 @@ def add_parser(sub) -> None:
     p.add_argument("--out", type=Path, default=Path("runs"), help="folder (default: runs/)")
     p.add_argument("--namespace", default="",
                    help="run the rig in this namespace, e.g. /rig1 (default: the root)")
-    p.set_defaults(func=lambda a: run_demo(scene=a.scene, profile=a.profile,
-                                           duration=a.duration, out=a.out,
-                                           namespace=a.namespace))
+    p.add_argument("--real-time-factor", type=float, default=0.0,
+                   help="simulated seconds per wall second (default 0: as fast as it can)")
+    live = p.add_mutually_exclusive_group()
+    live.add_argument("--rerun", default="", metavar="URL",
+                      help="stream the run live to the rerun viewer or server at URL")
+    live.add_argument("--rerun-spawn", action="store_true",
+                      help="open a rerun viewer and stream the run to it live")
+    p.set_defaults(func=_run)
+
+
+def _run(a) -> int:
+    rerun = a.rerun
+    if a.rerun_spawn:
+        from ..viz.sink import ViewerError  # rerun loads only when a viewer is asked for
+        from .node import spawn_viewer
+
+        try:
+            rerun = spawn_viewer()
+        except ViewerError as exc:
+            print(f"sawtooth-twin demo: {exc}", file=sys.stderr)
+            return 2
+    return run_demo(scene=a.scene, profile=a.profile, duration=a.duration, out=a.out,
+                    namespace=a.namespace, rerun=rerun, real_time_factor=a.real_time_factor)
 

@@ -24,7 +24,7 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Replay, print what was logged; exit status 2 for input that cannot be replayed."""
-    from ..viz.replay import ReplayError, replay  # rerun loads only for this subcommand
+    from ..recording.replay import ReplayError, replay  # rerun loads only for this subcommand
 
     try:
         s = replay(args.mcap, rrd=args.rrd, spawn=args.spawn, velocities=args.velocities,

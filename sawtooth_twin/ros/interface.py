@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import PoseArray, TwistStamped
 from rclpy.qos import (
     DurabilityPolicy,
     HistoryPolicy,
@@ -88,6 +88,8 @@ TOPICS: dict[str, Topic] = {
                    "x, y, z, vx, vy (float32), id (uint32), tracer (uint8)"),
     "drift": Topic("drift_speed", Float64, STATUS, False, False, "m/s",
                    "mean v_y over drift_window"),
+    "drift_stamped": Topic("drift_speed/stamped", TwistStamped, STATUS, False, True, "m/s",
+                           "the drift speed as twist.linear.y, stamped (plots on sim time)"),
     "markers": Topic("channel/markers", MarkerArray, LATCHED, False, True, "m",
                      "walls (line strips), cell boundaries"),
     "clock": Topic("/clock", Clock, CLOCK, False, False, "ns", "simulated time"),

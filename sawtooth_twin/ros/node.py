@@ -43,8 +43,9 @@ from .. import __version__
 from ..engine.scene import Scene
 from ..errors import SceneError, SimulationUnstable
 from ..resources import find_scene
+from ..viz.url import checked_url
 from .commands import COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, checked_value
-from .interface import FRAME_ID, SERVICES, TOPICS
+from .interface import DRIVE_TOPICS, FRAME_ID, SERVICES, TOPICS
 from .main import run
 from .recorder import McapRecorder
 from .twin import Frame, Twin, with_drive
@@ -95,6 +96,11 @@ class Param:
                                    or any(c.isspace() for c in value)):
             raise ParameterRefused(f"parameter frame_id = {value!r}: allowed a non-empty name "
                                    "without spaces or a leading '/' (e.g. rig1/channel)")
+        if name == "rerun" and value:
+            try:
+                checked_url(value, what="parameter rerun =")
+            except ValueError as exc:
+                raise ParameterRefused(f"{exc}; or empty: no stream") from None
         return value
 
 
@@ -116,6 +122,10 @@ PARAMETERS = {
                           *WINDOW_RANGE),
     "frame_id": Param(FRAME_ID, "frame of the poses, clouds and markers (one per rig, e.g. "
                       "rig1/channel)", read_only=True),
+    "rerun": Param("", "rerun viewer to stream to live, e.g. rerun+http://127.0.0.1:9876/proxy; "
+                   "empty: none", read_only=True),
+    "rerun_velocities": Param(False, "velocity arrows in the live rerun stream",
+                              read_only=True),
 }
 
 
@@ -146,16 +156,12 @@ class TwinNode(Node):
         self._ids = list(range(n))
         self._tracers = self.twin.sim.tracers.copy()
 
-        pub = {key: self.create_publisher(t.type, t.name, t.qos)
-               for key, t in TOPICS.items() if not t.inbound}
-        self.pub_poses, self.pub_cloud, self.pub_drift = pub["poses"], pub["cloud"], pub["drift"]
-        self.pub_markers, self.pub_clock, self.pub_diag = (pub["markers"], pub["clock"],
-                                                           pub["diagnostics"])
-        self.sub_amplitude, self.sub_frequency = (
-            self.create_subscription(TOPICS[name].type, TOPICS[name].name,
-                                     lambda m, name=name: self._on_command(name, m),
-                                     TOPICS[name].qos)
-            for name in ("amplitude", "frequency"))
+        self.pubs = {key: self.create_publisher(t.type, t.name, t.qos)
+                     for key, t in TOPICS.items() if not t.inbound}
+        self.subs = {key: self.create_subscription(t.type, t.name,
+                                                   lambda m, key=key: self._on_command(key, m),
+                                                   t.qos)
+                     for key, t in TOPICS.items() if t.inbound}
         self.srv_reset = self.create_service(SERVICES["reset"].type, SERVICES["reset"].name,
                                              self._on_reset)
         self.srv_pause = self.create_service(SERVICES["pause"].type, SERVICES["pause"].name,
@@ -163,8 +169,11 @@ class TwinNode(Node):
         self.add_pre_set_parameters_callback(self._before_parameters)
         self.add_on_set_parameters_callback(self._on_parameters)
 
-        self.recorder = self._open_recording(values["record"], values["overwrite"], scene_path)
+        self.live = self._open_live(values["rerun"], values["rerun_velocities"])
+        self.recorder = None
         try:
+            self.recorder = self._open_recording(values["record"], values["overwrite"],
+                                                 scene_path)
             self._publish_markers()
             self._wall0 = time.monotonic()
             self._sim0 = self.twin.time
@@ -184,10 +193,12 @@ class TwinNode(Node):
                 f"twin of {scene_path} ({n} spheres, {scene.integrator.method} dt = "
                 f"{scene.integrator.dt:g} s) at {self.twin.publish_rate:g} Hz, real-time "
                 f"factor {self.real_time_factor:g}, frame {self.frame_id}, clock on "
-                f"{self.pub_clock.topic_name}" + (f", recording to {self.recorder.path}"
-                                                  if self.recorder else ""))
+                f"{self.pubs['clock'].topic_name}"
+                + (f", recording to {self.recorder.path}" if self.recorder else "")
+                + (f", streaming to rerun at {self.live.url}" if self.live else ""))
         except BaseException:  # e.g. a signal while starting: the recording stays readable
             self.close_recording()
+            self.close_live()
             raise
 
     def _declare(self, name: str, p: Param) -> object:
@@ -204,7 +215,24 @@ class TwinNode(Node):
         self.declare_parameter(name, value, p.descriptor(name), ignore_override=True)
         return value
 
-    # ------------------------------------------------------------------ recording
+    # ------------------------------------------------------------------ outputs
+    def _open_live(self, url: str, velocities: bool):
+        """The live rerun stream to ``url`` (None when empty)."""
+        if not url:
+            return None
+        # rerun loads only for a node that streams to it
+        from ..viz.live import LiveStream
+        return LiveStream(url, name=self.get_fully_qualified_name(), radius=self._radius,
+                          velocities=velocities, scene_yaml=self._scene_text)
+
+    def close_live(self) -> None:
+        """Send what the live stream holds (waiting a little for the viewer) and close it."""
+        if self.live is not None:
+            live, self.live = self.live, None
+            c = live.close()
+            self.get_logger().info(f"rerun stream to {live.url} closed: {c.frames_sent} frames "
+                                   f"sent, {c.frames_dropped} dropped")
+
     def _open_recording(self, record: str, overwrite: bool, scene_path: Path):
         if not record:
             return None
@@ -214,23 +242,25 @@ class TwinNode(Node):
                 "frequency": repr(self.twin.sim.drive.frequency),
                 "publish_rate": repr(self.twin.publish_rate), "namespace": self.get_namespace()}
         rec = McapRecorder(record, overwrite=overwrite, metadata={"sawtooth_twin": meta})
-        for pub in (self.pub_poses, self.pub_cloud, self.pub_drift, self.pub_markers,
-                    self.pub_clock, self.pub_diag):
-            rec.add_topic(pub.topic_name, pub.msg_type, pub.qos_profile)
-        for sub in (self.sub_amplitude, self.sub_frequency):
-            rec.add_topic(sub.topic_name, sub.msg_type, sub.qos_profile)
+        for end in (*self.pubs.values(), *self.subs.values()):
+            rec.add_topic(end.topic_name, end.msg_type, end.qos_profile)
         return rec
 
-    def _record(self, topic: str, msg, stamp_ns: int) -> None:
+    def _record(self, key: str, msg, stamp_ns: int) -> None:
+        """Message ``msg`` of topic ``key`` (TOPICS), published or received at ``stamp_ns``,
+        to the recording and the live stream, if there are."""
         if self.recorder is not None and not self.recorder.closed:
+            topic = (self.pubs.get(key) or self.subs[key]).topic_name
             if isinstance(msg, bytes):
                 self.recorder.write_serialized(topic, msg, log_time_ns=stamp_ns)
             else:
                 self.recorder.write(topic, msg, log_time_ns=stamp_ns)
+        if self.live is not None:
+            self.live.offer(key, msg, stamp_ns)
 
-    def _publish(self, pub, msg, stamp_ns: int) -> None:
-        pub.publish(msg)
-        self._record(pub.topic_name, msg, stamp_ns)
+    def _publish(self, key: str, msg, stamp_ns: int) -> None:
+        self.pubs[key].publish(msg)
+        self._record(key, msg, stamp_ns)
 
     def close_recording(self) -> None:
         """Close the MCAP recording, if one is open, and log where it is."""
@@ -246,6 +276,7 @@ class TwinNode(Node):
             if timer is not None:
                 timer.cancel()
         self.close_recording()
+        self.close_live()
         super().destroy_node()
 
     # ------------------------------------------------------------------ publishing
@@ -259,19 +290,21 @@ class TwinNode(Node):
                  for k in range(geom.cells)]
         msg = ma.channel_markers(walls, cells, stamp_ns=self.twin.time_ns,
                                  frame_id=self.frame_id, z=0.0, line_width=0.001)
-        self._publish(self.pub_markers, msg, self.twin.time_ns)
+        self._publish("markers", msg, self.twin.time_ns)
 
     def _publish_frame(self, f: Frame) -> None:
         ns = f.stamp_ns
-        self._publish(self.pub_clock, ma.clock_msg(ns), ns)
-        self._publish(self.pub_poses, ma.pose_array_cdr(
+        self._publish("clock", ma.clock_msg(ns), ns)
+        self._publish("poses", ma.pose_array_cdr(
             f.positions, f.rotation_vectors, stamp_ns=ns, frame_id=self.frame_id,
             z=self._radius), ns)
-        self._publish(self.pub_cloud, ma.particle_cloud(
+        self._publish("cloud", ma.particle_cloud(
             f.positions, f.velocities, self._ids, self._tracers, z=self._radius, stamp_ns=ns,
             frame_id=self.frame_id), ns)
         if math.isfinite(f.drift):
-            self._publish(self.pub_drift, Float64(data=f.drift), ns)
+            self._publish("drift", Float64(data=f.drift), ns)
+            self._publish("drift_stamped", ma.drift_twist(f.drift, stamp_ns=ns,
+                                                          frame_id=self.frame_id), ns)
 
     def _publish_diagnostics(self, level: str, message: str) -> None:
         """One DiagnosticStatus named after this node (fully qualified, so each rig has its
@@ -287,6 +320,11 @@ class TwinNode(Node):
                   "stability": self.twin.unstable or "ok"}
         if self.measured_rtf is not None:  # left out until a second of running measured it
             values["real_time_factor"] = self.measured_rtf
+        if self.live is not None:
+            c = self.live.counts()
+            values.update(rerun_frames_sent=c.frames_sent, rerun_frames_dropped=c.frames_dropped,
+                          rerun_messages_dropped=c.messages_dropped,
+                          rerun_connected=str(c.connected), rerun_connections=c.connections)
         if self.real_time_factor > 0:
             values["frame_lateness_max_periods"] = self._lateness_max
             values["late_frames"] = self.late_frames
@@ -297,10 +335,11 @@ class TwinNode(Node):
                                              hardware_id=self.get_namespace(),
                                              values=values)], stamp_ns=ns)
         self._last_diagnostics_wall = time.monotonic()
-        self._publish(self.pub_diag, msg, ns)
+        self._publish("diagnostics", msg, ns)
 
     def _routine_diagnostics(self) -> None:
-        clocks = self.count_publishers(self.pub_clock.topic_name)
+        clock_topic = self.pubs["clock"].topic_name
+        clocks = self.count_publishers(clock_topic)
         rtf = self.measured_rtf
         if self.twin.unstable is not None:
             self._publish_diagnostics("ERROR", f"simulation unstable: {self.twin.unstable}")
@@ -308,12 +347,17 @@ class TwinNode(Node):
             self._publish_diagnostics("OK", "paused")
         elif clocks > 1:
             self._publish_diagnostics("WARN", f"{clocks} publishers on "
-                                              f"{self.pub_clock.topic_name}: sim-time nodes see "
+                                              f"{clock_topic}: sim-time nodes see "
                                               "several clocks; remap /clock per rig "
                                               "(-r /clock:=clock)")
         elif self.real_time_factor > 0 and rtf is not None and rtf < 0.9 * self.real_time_factor:
             self._publish_diagnostics("WARN", f"running at {rtf:.2f} x real time, below the "
                                               f"{self.real_time_factor:g} asked")
+        elif self.live is not None and (c := self.live.counts()).error is not None:
+            self._publish_diagnostics("WARN", f"rerun stream stopped: {c.error}")
+        elif self.live is not None and not c.connected:
+            self._publish_diagnostics("WARN", f"rerun viewer at {self.live.url} not taking "
+                                              f"frames ({c.frames_dropped} dropped so far)")
         else:
             self._publish_diagnostics("OK", "running")
 
@@ -389,8 +433,7 @@ class TwinNode(Node):
 
     def _on_command(self, name: str, msg: Float64) -> None:
         ns = self.twin.time_ns
-        topic = (self.sub_amplitude if name == "amplitude" else self.sub_frequency).topic_name
-        self._record(topic, msg, ns)  # every command received, as a bag would hold it
+        self._record(name, msg, ns)  # every command received, as a bag would hold it
         try:
             drive = self.twin.command(name, msg.data)
         except CommandRejected as exc:
@@ -454,10 +497,9 @@ class TwinNode(Node):
         except CommandRejected as exc:
             self._reject("parameter update", exc)
             return SetParametersResult(successful=False, reason=str(exc))
-        for name, sub in (("amplitude", self.sub_amplitude), ("frequency", self.sub_frequency)):
+        for name in DRIVE_TOPICS:
             if name in changes:
-                self._record(sub.topic_name, Float64(data=float(changes[name])),
-                             self.twin.time_ns)
+                self._record(name, Float64(data=float(changes[name])), self.twin.time_ns)
         if "publish_rate" in changes:
             self.twin.set_publish_rate(changes["publish_rate"])
         if "drift_window" in changes:

@@ -1,6 +1,7 @@
-"""The rerun sink: decoded frames of the twin in, a rerun recording out (an .rrd file and/or a
-viewer). It knows nothing of MCAP or ROS messages: the replay (``replay.py``) feeds it from a
-recording, a live stream would feed it from the topics.
+"""The rerun sink: decoded frames of the twin in, a rerun recording out (an .rrd file, a viewer
+it spawns, or one it connects to). It knows nothing of MCAP or ROS messages: ``feed.py`` turns
+the twin's messages into its calls, for the replay (``recording/replay.py``, from an MCAP) and
+for the live stream (``live.py``, from the running node).
 
 Rerun layout, timeline ``sim_time`` (a duration): ``channel/walls``, ``channel/cells`` (static
 LineStrips2D), ``spheres`` (Points2D, radii = sphere radius, tracers in another colour),
@@ -23,6 +24,8 @@ os.environ.setdefault("RERUN_TELEMETRY_ENABLED", "false")
 import numpy as np  # noqa: E402
 import rerun as rr  # noqa: E402
 import rerun.blueprint as rrb  # noqa: E402
+
+from .url import checked_url  # noqa: E402
 
 APP_ID = "sawtooth_twin"
 TIMELINE = "sim_time"
@@ -63,15 +66,18 @@ def viewer_executable() -> str | None:
     return str(sibling) if sibling.is_file() else None
 
 
-def open_stream(name: str, *, rrd: Path | None, spawn: bool,
-                layout: rrb.Blueprint) -> rr.RecordingStream:
+def open_stream(name: str, *, rrd: Path | None = None, spawn: bool = False,
+                url: str | None = None, layout: rrb.Blueprint) -> rr.RecordingStream:
     """A recording stream named ``name`` writing to the ``rrd`` file, a spawned viewer, or
-    both (ViewerError when the viewer cannot start)."""
+    both (ViewerError when the viewer cannot start); or streaming to the viewer (or server)
+    at ``url`` (see :func:`checked_url`; it returns at once, reachable or not)."""
     rec = rr.RecordingStream(APP_ID)
     # Only the simulated time is meaningful; the wall clock of the logging is not.
     rec.set_log_time_enabled(False)
     rec.set_log_tick_enabled(False)
-    if spawn:
+    if url is not None:
+        rec.connect_grpc(checked_url(url), default_blueprint=layout)
+    elif spawn:
         try:
             rr.spawn(connect=False, executable_path=viewer_executable(), recording=rec)
         except RuntimeError as exc:    # no viewer executable, or it would not start

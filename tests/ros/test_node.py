@@ -272,7 +272,9 @@ BAD_AT_START = [
     (("-p", "publish_rate:=0"), "parameter publish_rate = 0.0 is outside the allowed range"),
     (("-p", "duration:=soon"), "parameter duration = 'soon' is not a number; allowed: [0, "),
     (("-p", "overwrite:=3"), "parameter overwrite = 3 is not a bool"),
-    (("-p", "frame_id:=/world"), "parameter frame_id = '/world'")]
+    (("-p", "frame_id:=/world"), "parameter frame_id = '/world'"),
+    (("-p", "rerun:=http://localhost:9876"), "parameter rerun = 'http://localhost:9876': allowed "
+                                             "rerun:// or rerun+http://")]
 
 
 def test_a_bad_parameter_at_start_is_one_line_and_exit_2():

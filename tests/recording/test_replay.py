@@ -17,9 +17,9 @@ from mcap_ros2.writer import Writer
 
 import msg_adapters as ma
 from sawtooth_twin.cli import main
-from sawtooth_twin.viz.replay import ReplayError, replay
+from sawtooth_twin.recording.replay import ReplayError, replay
 from sawtooth_twin.viz.sink import ARROW_SECONDS
-from tests.support import ROOT, kill_writer_when
+from tests.support import ROOT, kill_writer_when, read_rrd
 
 R = 0.006
 N = 5
@@ -128,23 +128,6 @@ def write_mcap(path: Path, namespaces=("/twin",), metadata=True, cloud_topic=Tru
 
 
 # ----------------------------------------------------------------------------- .rrd reading
-def read_rrd(path: Path) -> dict[str, list[tuple[int | None, dict]]]:
-    """entity path -> rows (sim_time [ns] or None for static, {component: values})."""
-    from rerun.chunk import RrdReader
-
-    out: dict[str, list] = {}
-    for chunk in RrdReader(path).stream():
-        batch = chunk.to_record_batch()
-        names = [n for n in batch.schema.names if ":" in n]
-        times = (batch.column("sim_time").cast("int64").to_pylist()
-                 if "sim_time" in batch.schema.names else [None] * batch.num_rows)
-        cols = {n: batch.column(n).to_pylist() for n in names}
-        for row, t in enumerate(times):
-            out.setdefault(chunk.entity_path, []).append(
-                (t, {n: cols[n][row] for n in names if cols[n][row] is not None}))
-    return out
-
-
 def at(rows: list, t: int | None) -> dict:
     """The components of one entity logged at time t (merged over chunks)."""
     merged: dict = {}

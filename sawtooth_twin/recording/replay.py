@@ -15,7 +15,8 @@ fully qualified, possibly under a namespace ``<ns>``:
 
 The topics are the interface's (``ros/interface.py``), their messages decoded by
 ``msg_adapters`` (the decoders the tests check against rclpy's own serialisation) and logged by
-the rerun sink (``sink.py``, which gives the rerun layout).
+the rerun sink (``viz/sink.py``, which gives the rerun layout) through ``viz/feed.py``, the road
+the node's live stream takes too.
 
 Reading: by the shared reader (``reader.py``): a cleanly closed file through its summary
 (indexed, messages in log-time order); a file without a valid summary and footer -- a recording
@@ -31,17 +32,13 @@ import math
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from types import SimpleNamespace
-from typing import Any
 
 from tqdm import tqdm
-from visualization_msgs.msg import Marker
 
-import msg_adapters as ma
-
-from ..recording.reader import METADATA_NAME, Index, Recording, RecordingError, mcap_file
 from ..ros.interface import TOPICS
-from .sink import LINE_GROUPS, SERIES, RerunSink, ViewerError, blueprint, open_stream
+from ..viz.feed import feed
+from ..viz.sink import SERIES, RerunSink, ViewerError, blueprint, open_stream
+from .reader import METADATA_NAME, Index, Recording, RecordingError, mcap_file
 
 CLOUD = ("/" + TOPICS["cloud"].name, TOPICS["cloud"].type_name)
 MARKERS = ("/" + TOPICS["markers"].name, TOPICS["markers"].type_name)
@@ -264,7 +261,10 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
                          **({} if flush_frames is None else {"flush_frames": flush_frames}))
         if "scene_yaml" in meta:
             sink.scene(meta["scene_yaml"])
-        entity_of = {t: e for e, t in topics.scalars.items()}
+        key_of = {topics.cloud: "cloud", topics.markers: "markers",
+                  topics.diagnostics: "diagnostics"}
+        key_of.update({t: key for key, e in SERIES.items()
+                       if (t := topics.scalars.get(e)) is not None})
         frames, t_first, t_last = 0, None, None  # [ns] the span (memory stays bounded)
         messages = recording.messages(_wanted(topics))
         try:
@@ -273,21 +273,15 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
                 for _schema, channel, message, msg in messages:
                     topic, t = channel.topic, message.log_time
                     bar.update()
-                    if topic == topics.markers:      # static: not part of the time span
-                        sink.lines(_decoded(ma.marker_lines, _line_markers(msg), topic, t))
-                        continue
-                    t_first = t if t_first is None else min(t_first, t)
-                    t_last = t if t_last is None else max(t_last, t)
-                    if topic == topics.cloud:
-                        try:
-                            sink.spheres(t, _decoded(ma.cloud_arrays, msg, topic, t))
-                        except KeyError as exc:
-                            raise ReplayError(f"{topic} {exc.args[0]}") from None
-                        frames += 1
-                    elif topic in entity_of:
-                        sink.scalar(entity_of[topic], t, msg.data)
-                    else:   # diagnostics: few messages, logged row by row
-                        sink.diagnostics(t, _decoded(ma.diagnostic_statuses, msg, topic, t))
+                    if topic != topics.markers:      # static: not part of the time span
+                        t_first = t if t_first is None else min(t_first, t)
+                        t_last = t if t_last is None else max(t_last, t)
+                    try:
+                        frames += feed(sink, key_of[topic], msg, t)
+                    except ValueError as exc:
+                        raise ReplayError(f"{topic} at {t * 1e-9:.6g} s: {exc}") from None
+                    except KeyError as exc:
+                        raise ReplayError(f"{topic} {exc.args[0]}") from None
             sink.flush()
         finally:
             messages.close()     # the streaming read's file, now rather than at collection
@@ -297,19 +291,3 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
     return ReplaySummary(frames=frames, entities=tuple(sorted(sink.logged)),
                          t_start=t_first * 1e-9, t_end=t_last * 1e-9,
                          namespace=topics.namespace, rrd=rrd_path, recovered=index.recovered)
-
-
-def _line_markers(msg: Any) -> SimpleNamespace:
-    """The markers the sink draws: the line strips and lists of its line groups (other
-    markers are left alone, whatever their type)."""
-    return SimpleNamespace(markers=[m for m in msg.markers if m.ns in LINE_GROUPS
-                                    and m.type in (Marker.LINE_STRIP, Marker.LINE_LIST)])
-
-
-def _decoded(decode: Any, msg: Any, topic: str, t_ns: int) -> Any:
-    """``decode(msg)``; a message it refuses (ValueError) is a ReplayError naming the topic
-    and the time."""
-    try:
-        return decode(msg)
-    except ValueError as exc:
-        raise ReplayError(f"{topic} at {t_ns * 1e-9:.6g} s: {exc}") from None

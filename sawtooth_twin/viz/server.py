@@ -1,0 +1,74 @@
+"""A headless rerun server: the venv's ``rerun`` binary listening for live streams on a port
+and saving what it receives to an .rrd file, without a viewer window (a lab machine without a
+display, a benchmark, a test). Watch the file later with ``rerun FILE.rrd``."""
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import socket
+import subprocess
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+from .sink import viewer_executable
+
+
+def free_port() -> int:
+    """A TCP port nobody listens on now (the OS's pick)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@dataclass
+class Server:
+    """A running server: its process (the leader of its own process group: the ``rerun``
+    script runs the real binary as a child) and the URL to stream to."""
+
+    proc: subprocess.Popen
+    url: str
+
+    def stop(self, sig: int = signal.SIGTERM) -> None:
+        """Send ``sig`` (default SIGTERM; SIGKILL: as if it crashed) to the whole group and
+        reap it."""
+        if self.proc.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(self.proc.pid, sig)
+            try:
+                self.proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait()
+
+
+@contextlib.contextmanager
+def serve(save: Path, *, port: int | None = None, timeout: float = 60.0) -> Iterator[Server]:
+    """A server on ``port`` (default: a free one) saving to ``save``, listening when this
+    returns (RuntimeError if it dies or does not listen within ``timeout`` [s]); stopped at
+    the end."""
+    port = port or free_port()
+    exe = viewer_executable() or "rerun"
+    proc = subprocess.Popen([exe, "--port", str(port), "--save", str(save)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True,
+                            env={**os.environ, "RERUN_TELEMETRY_ENABLED": "false"})
+    server = Server(proc, f"rerun+http://127.0.0.1:{port}/proxy")
+    try:
+        give_up = time.monotonic() + timeout
+        while True:
+            if proc.poll() is not None:
+                raise RuntimeError(f"{exe} --port {port} exited with status {proc.returncode}")
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
+                break
+            except OSError:
+                if time.monotonic() > give_up:
+                    raise RuntimeError(f"{exe} did not listen on port {port} within "
+                                       f"{timeout:g} s") from None
+                time.sleep(0.1)
+        yield server
+    finally:
+        server.stop()
