@@ -8,9 +8,16 @@ export RERUN_TELEMETRY_ENABLED := false
 
 .PHONY: run simulate test bench bench-lammps reproduce venv lock clean
 
-$(STAMP): requirements.lock setup.py setup.cfg package.xml
+# ROS message packages no index serves as Jazzy wheels (tf2_msgs for /tf_static), vendored
+# and compiled into .venv by tools/build_interfaces.py (needs gcc and g++; it does nothing when
+# the install is up to date)
+INTERFACES := vendor/tf2_msgs
+
+$(STAMP): requirements.lock setup.py setup.cfg package.xml tools/build_interfaces.py \
+		$(shell find $(INTERFACES) -type f)
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(BIN)/python tools/build_interfaces.py $(INTERFACES)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
 		--no-build-isolation -e .
 	touch $(STAMP)
