@@ -6,11 +6,12 @@ that runs this script, the way an ament build would lay it out, without colcon o
 rosidl (from the pinned Jazzy wheels) generates the C structs, the C type supports (the
 dispatcher, fastrtps_c, introspection_c), the type description and the Python module; the C/C++
 compilers build them against the wheels' headers and libraries under .venv/include and
-.venv/lib. The libraries go to .venv/lib, beside the wheels' own: rclpy's
-ros_wheels_bootstrapper puts that directory on LD_LIBRARY_PATH for every interpreter of the
-venv, and rosidl_typesupport_c finds a package's type supports there by name. The Python
-package goes to site-packages with a dist-info (so ``pip uninstall tf2_msgs`` removes it all),
-the definitions to share/<package>/ and the package to the ament index.
+.venv/lib. The libraries go to .venv/lib, beside the wheels' own: the wheels'
+ros_wheels_bootstrapper (a .pth file) re-executes every interpreter of the venv with that
+directory on LD_LIBRARY_PATH, and rosidl_typesupport_c finds a package's type supports there
+by name. The Python package goes to site-packages with a dist-info (so ``pip uninstall
+tf2_msgs`` removes it all), the definitions to share/<package>/ and the package to the ament
+index.
 
 It does nothing when the install matches the sources, this script and the installed ROS wheels
 (a fingerprint in the dist-info), so ``make venv`` stays quick; ``--force`` rebuilds anyway.
@@ -56,21 +57,24 @@ class Package:
 
 @dataclass(frozen=True)
 class Venv:
-    """Where things go: the venv's prefix, its include/ and lib/, and its site-packages."""
+    """Where things go: the venv's prefix and its site-packages."""
 
     prefix: Path
     site: Path
 
     @property
-    def lib(self) -> Path:  # noqa: D102
+    def lib(self) -> Path:
+        """Shared libraries, the wheels' and ours (on the bootstrapper's LD_LIBRARY_PATH)."""
         return self.prefix / "lib"
 
     @property
-    def share(self) -> Path:  # noqa: D102
+    def share(self) -> Path:
+        """Package manifests, interface definitions, the ament index."""
         return self.prefix / "share"
 
     @property
-    def index(self) -> Path:  # noqa: D102
+    def index(self) -> Path:
+        """The ament resource index (rosidl and ament_index_python look packages up here)."""
         return self.share / "ament_index" / "resource_index"
 
 
