@@ -28,6 +28,9 @@ from . import (
 
 SUBCOMMANDS = (simulate, replay, sweep, figures, contacts, stability, accuracy, node, commander,
                verify, recover, demo)
+ROS_PROGRAMS = {"node": node.run, "commander": commander.run}
+"""Subcommands whose arguments all go to ROS (``--ros-args ...``), not through argparse, which
+would take ``--ros-args`` for an option of its own."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -42,7 +45,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Console script ``sawtooth-twin``: the subcommand's exit status."""
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] and argv[0] in ROS_PROGRAMS:
+        args = argparse.Namespace(command=argv[0], ros_args=argv[1:], func=ROS_PROGRAMS[argv[0]])
+    else:
+        args = build_parser().parse_args(argv)
     try:
         return args.func(args)
     except (SceneError, SimulationUnstable) as exc:

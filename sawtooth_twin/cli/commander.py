@@ -8,7 +8,7 @@ import sys
 def add_parser(sub) -> None:
     """Register ``commander``."""
     p = sub.add_parser("commander", help="run a shaker_commander node", add_help=False)
-    p.add_argument("ros_args", nargs=argparse.REMAINDER)
+    p.add_argument("ros_args", nargs=argparse.REMAINDER)  # see cli.ROS_PROGRAMS
     p.set_defaults(func=run)
 
 

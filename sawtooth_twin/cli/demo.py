@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..resources import find_profile
+from .node import spawn_viewer
 
 
 def _ros_env() -> dict[str, str]:
@@ -136,16 +137,9 @@ def add_parser(sub) -> None:
 
 
 def _run(a) -> int:
-    rerun = a.rerun
-    if a.rerun_spawn:
-        from ..viz.sink import ViewerError  # rerun loads only when a viewer is asked for
-        from .node import spawn_viewer
-
-        try:
-            rerun = spawn_viewer()
-        except ViewerError as exc:
-            print(f"sawtooth-twin demo: {exc}", file=sys.stderr)
-            return 2
+    rerun = spawn_viewer("sawtooth-twin demo") if a.rerun_spawn else a.rerun
+    if rerun is None:
+        return 2
     return run_demo(scene=a.scene, profile=a.profile, duration=a.duration, out=a.out,
                     namespace=a.namespace, rerun=rerun, real_time_factor=a.real_time_factor)
 

@@ -3,34 +3,52 @@
 from __future__ import annotations
 
 import argparse
+import socket
 import sys
+import time
+
+
+SPAWN = "--rerun-spawn"
+SPAWN_WAIT = 15.0  # [s wall] for a spawned viewer to listen
 
 
 def add_parser(sub) -> None:
     """Register ``node``."""
-    p = sub.add_parser("node", help="run the twin node (twin_node); --rerun-spawn: watch it "
-                                    "live in a rerun viewer", add_help=False)
-    p.add_argument("--rerun-spawn", action="store_true",
-                   help="open a rerun viewer and stream to it (sets -p rerun:=URL)")
-    p.add_argument("ros_args", nargs=argparse.REMAINDER)
+    p = sub.add_parser("node", help="run the twin node (twin_node); [--rerun-spawn] first: "
+                                    "open a rerun viewer and stream to it live",
+                       add_help=False)
+    p.add_argument("ros_args", nargs=argparse.REMAINDER)  # see cli.ROS_PROGRAMS
     p.set_defaults(func=run)
 
 
-def spawn_viewer() -> str:
-    """Start a rerun viewer (or find the one already listening) and return its URL;
-    ViewerError when it cannot start."""
+def spawn_viewer(program: str) -> str | None:
+    """Start a rerun viewer (or find the one already listening) and return its URL; None,
+    after one line on stderr starting with ``program``, when it cannot start."""
     # rerun loads only when a viewer is asked for
     import rerun as rr
 
-    from ..viz.sink import ViewerError, viewer_executable
+    from ..viz.sink import APP_ID, viewer_executable
     from ..viz.url import DEFAULT_URL, host_port
 
+    host, port = host_port(DEFAULT_URL)
     try:
-        rr.spawn(port=host_port(DEFAULT_URL)[1], connect=False,
-                 executable_path=viewer_executable())
-    except RuntimeError as exc:    # no viewer executable, or it would not start (no display)
-        raise ViewerError(f"cannot open the rerun viewer: {exc}") from exc
-    return DEFAULT_URL
+        rr.spawn(port=port, connect=False, executable_path=viewer_executable(),
+                 recording=rr.RecordingStream(APP_ID))   # without a recording it does nothing
+    except RuntimeError as exc:    # no viewer executable
+        print(f"{program}: cannot open the rerun viewer: {exc}", file=sys.stderr)
+        return None
+    give_up = time.monotonic() + SPAWN_WAIT
+    while True:   # a viewer that cannot open a window (no display) exits without a word
+        try:
+            socket.create_connection((host, port), timeout=1.0).close()
+            return DEFAULT_URL
+        except OSError:
+            if time.monotonic() > give_up:
+                print(f"{program}: the rerun viewer did not start listening on port {port} "
+                      f"within {SPAWN_WAIT:g} s (no display? stream to a rerun server "
+                      "instead: -p rerun:=URL)", file=sys.stderr)
+                return None
+            time.sleep(0.2)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -38,13 +56,10 @@ def run(args: argparse.Namespace) -> int:
     from ..ros.node import main  # rclpy and the engine load only for this subcommand
 
     ros_args = list(args.ros_args)
-    if args.rerun_spawn:
-        from ..viz.sink import ViewerError  # rerun loads only when a viewer is asked for
-
-        try:
-            url = spawn_viewer()
-        except ViewerError as exc:
-            print(f"sawtooth-twin node: {exc}", file=sys.stderr)
+    if ros_args[:1] == [SPAWN]:
+        ros_args = ros_args[1:]
+        url = spawn_viewer("sawtooth-twin node")
+        if url is None:
             return 2
         ros_args += ["--ros-args", "-p", f"rerun:={url}"]
     return main([sys.argv[0], *ros_args])

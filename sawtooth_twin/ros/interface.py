@@ -5,9 +5,10 @@ demo) and the replay all take names and types from here.
 QoS per topic: poses and clouds use ROS's sensor-data profile (best effort, keep last 5): a
 late frame is worth less than the next. Commands are reliable, so none is lost. The channel
 markers are reliable and transient local: they are published once, and a viewer that starts
-later still gets them. Names are relative (a namespace applies) except ``/clock`` and
-``/diagnostics``, which rclpy's time source and the diagnostic aggregators expect there
-(several rigs remap ``/clock`` into their namespace). Adding a topic is one entry here plus the
+later still gets them. Names are relative (a namespace applies) except ``/clock``, ``/diagnostics`` and
+``/tf_static``, which rclpy's time source, the diagnostic aggregators and tf2 expect there
+(several rigs remap ``/clock`` into their namespace; on ``/tf_static`` each rig adds its own
+frames). Adding a topic is one entry here plus the
 code that publishes or reads it.
 """
 from __future__ import annotations
@@ -27,6 +28,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool, Trigger
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 STREAM = qos_profile_sensor_data
@@ -41,6 +43,7 @@ STATUS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                     history=HistoryPolicy.KEEP_LAST)
 
 FRAME_ID = "channel"  # the default frame of the poses, clouds and markers (parameter frame_id)
+FIXED_FRAME_ID = "world"  # the default parent of FRAME_ID on /tf_static (fixed_frame_id)
 
 
 def type_name(msg_type: type) -> str:
@@ -92,6 +95,8 @@ TOPICS: dict[str, Topic] = {
                            "the drift speed as twist.linear.y, stamped (plots on sim time)"),
     "markers": Topic("channel/markers", MarkerArray, LATCHED, False, True, "m",
                      "walls (line strips), cell boundaries"),
+    "tf_static": Topic("/tf_static", TFMessage, LATCHED, False, False, "m",
+                       "fixed_frame_id -> frame_id, identity (tf2's static broadcaster QoS)"),
     "clock": Topic("/clock", Clock, CLOCK, False, False, "ns", "simulated time"),
     "diagnostics": Topic("/diagnostics", DiagnosticArray, STATUS, False, False, "",
                          "one status named after the node"),

@@ -2,15 +2,18 @@
 
 Subscribes ``shaker/amplitude`` [m] and ``shaker/frequency`` [Hz] (std_msgs/Float64, reliable);
 publishes ``particles`` (PoseArray) and ``particles/cloud`` (PointCloud2) with sensor-data QoS,
-``drift_speed`` (Float64 [m/s]), ``channel/markers`` (MarkerArray, transient local), ``/clock``
-and ``/diagnostics``; serves ``~/reset`` (std_srvs/Trigger) and ``~/pause`` (std_srvs/SetBool).
+``drift_speed`` (Float64 [m/s]) and ``drift_speed/stamped`` (TwistStamped), ``channel/markers``
+(MarkerArray, transient local), ``/tf_static`` (fixed_frame_id -> frame_id), ``/clock`` and
+``/diagnostics``; serves ``~/reset`` (std_srvs/Trigger) and ``~/pause`` (std_srvs/SetBool).
 Names, types and QoS are the table ``interface.TOPICS``. Every message is stamped with the
 twin's simulated clock. Relative names, so a namespace works;
 several rigs in one domain also remap ``/clock`` into their namespace (``-r /clock:=clock``,
 for every node of the rig, sim-time nodes included). Diagnostics carry the node's fully
 qualified name as status name and its namespace as hardware id; ``frame_id`` names the frame.
 With ``record`` set, every message it publishes and every command it receives goes to an MCAP
-file in rosbag2's conventions (``ros/recorder.py``), log time = simulated time.
+file in rosbag2's conventions (``ros/recorder.py``), log time = simulated time. With ``rerun``
+set, the same messages also go to a live rerun stream (``viz/live.py``), which never blocks the
+node and counts what it drops in the diagnostics.
 
 Parameters: every float parameter also takes an integer (``-p duration:=5``), at start and at
 run time. A value out of range at start ends the node with exit status 2 and one line naming
@@ -45,7 +48,7 @@ from ..errors import SceneError, SimulationUnstable
 from ..resources import find_scene
 from ..viz.url import checked_url
 from .commands import COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, checked_value
-from .interface import DRIVE_TOPICS, FRAME_ID, SERVICES, TOPICS
+from .interface import DRIVE_TOPICS, FIXED_FRAME_ID, FRAME_ID, SERVICES, TOPICS
 from .main import run
 from .recorder import McapRecorder
 from .twin import Frame, Twin, with_drive
@@ -92,9 +95,9 @@ class Param:
         if type(value) is not kind:
             raise ParameterRefused(f"parameter {name} = {value!r} is not a {kind.__name__}: "
                                    f"{self.description}")
-        if name == "frame_id" and (not value or value.startswith("/")
-                                   or any(c.isspace() for c in value)):
-            raise ParameterRefused(f"parameter frame_id = {value!r}: allowed a non-empty name "
+        if name in ("frame_id", "fixed_frame_id") and (not value or value.startswith("/")
+                                                       or any(c.isspace() for c in value)):
+            raise ParameterRefused(f"parameter {name} = {value!r}: allowed a non-empty name "
                                    "without spaces or a leading '/' (e.g. rig1/channel)")
         if name == "rerun" and value:
             try:
@@ -122,6 +125,8 @@ PARAMETERS = {
                           *WINDOW_RANGE),
     "frame_id": Param(FRAME_ID, "frame of the poses, clouds and markers (one per rig, e.g. "
                       "rig1/channel)", read_only=True),
+    "fixed_frame_id": Param(FIXED_FRAME_ID, "parent of frame_id on /tf_static (identity "
+                            "transform; e.g. world, or rig1/world)", read_only=True),
     "rerun": Param("", "rerun viewer to stream to live, e.g. rerun+http://127.0.0.1:9876/proxy; "
                    "empty: none", read_only=True),
     "rerun_velocities": Param(False, "velocity arrows in the live rerun stream",
@@ -145,6 +150,10 @@ class TwinNode(Node):
         self.real_time_factor = values["real_time_factor"]
         self.duration = values["duration"]
         self.frame_id = values["frame_id"]
+        if values["fixed_frame_id"] == self.frame_id:
+            raise ParameterRefused(f"parameters fixed_frame_id and frame_id are both "
+                                   f"{self.frame_id!r}: allowed two different frames")
+        self.fixed_frame_id = values["fixed_frame_id"]
         self.finished = Future()
         self.paused = False
         self.rejections = 0
@@ -174,6 +183,8 @@ class TwinNode(Node):
         try:
             self.recorder = self._open_recording(values["record"], values["overwrite"],
                                                  scene_path)
+            self._publish("tf_static", ma.static_transform(
+                self.fixed_frame_id, self.frame_id, stamp_ns=self.twin.time_ns), self.twin.time_ns)
             self._publish_markers()
             self._wall0 = time.monotonic()
             self._sim0 = self.twin.time

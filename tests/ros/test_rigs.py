@@ -21,7 +21,7 @@ from pathlib import Path
 import pytest
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import PoseArray, TwistStamped
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rcl_interfaces.msg import Log
@@ -34,6 +34,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
+from tf2_msgs.msg import TFMessage
 
 import msg_adapters as ma
 from sawtooth_twin.ros import interface as qos
@@ -174,7 +175,8 @@ def rigs(tmp_path_factory):
                         "-p", "frame_id:=rig1/channel", "-p", "publish_rate:=30",
                         "-p", f"record:={recordings['rig1']}"),
         "rig2": program("sawtooth_twin.ros.node", logs["rig2"], "-r", "__ns:=/rig2", *common,
-                        "-p", "frame_id:=rig2/channel", "-p", "publish_rate:=20",
+                        "-p", "frame_id:=rig2/channel", "-p", "fixed_frame_id:=lab",
+                        "-p", "publish_rate:=20",
                         "-p", "drift_window:=2", "-p", f"record:={recordings['rig2']}",
                         background=True),
         "commander": program("sawtooth_twin.ros.commander", logs["commander"], "-r",
@@ -263,6 +265,50 @@ def test_drive_parameters_show_the_drive_in_force(rigs):
 BAD_UPDATES = [("amplitude", 0.2), ("amplitude", math.nan), ("amplitude", math.inf),
                ("publish_rate", 0.0), ("real_time_factor", -1.0), ("drift_window", 0.0),
                ("duration", -1.0), ("frequency", "fast"), ("scene", "other")]
+
+
+FIXED = {"rig1": "world", "rig2": "lab"}   # fixed_frame_id: rig1's default, rig2's own
+
+
+def test_a_late_viewer_gets_each_rigs_frames_and_a_stamped_drift(rigs):
+    """Issue 14, what Foxglove or RViz needs: a viewer that joins late gets, on /tf_static,
+    one identity transform per rig from its fixed frame to its channel frame (transient
+    local), and each rig's drift speed stamped on that rig's clock in its channel frame,
+    equal to the plain Float64 of the same frame."""
+    running(rigs)
+    ctx = Context()   # a viewer is another program: its own DDS participant
+    rclpy.init(context=ctx)
+    viewer = Node("late_viewer", context=ctx)
+    tf: list[TFMessage] = []
+    stamped = {rig: [] for rig in RIGS}
+    plain = {rig: [] for rig in RIGS}
+    viewer.create_subscription(TFMessage, "/tf_static", tf.append, qos.TOPICS["tf_static"].qos)
+    for rig in RIGS:
+        viewer.create_subscription(TwistStamped, f"/{rig}/drift_speed/stamped",
+                                   stamped[rig].append, qos.STATUS)
+        viewer.create_subscription(Float64, f"/{rig}/drift_speed",
+                                   lambda m, rig=rig: plain[rig].append(m.data), qos.STATUS)
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(viewer)
+    try:
+        end = time.monotonic() + TIMEOUT
+        while len(tf) < 2 or min(len(v) for v in stamped.values()) < 5:
+            assert time.monotonic() < end, ([ma.transforms_of(m) for m in tf],
+                                            {r: len(v) for r, v in stamped.items()})
+            ex.spin_once(timeout_sec=0.1)
+    finally:
+        ex.shutdown()
+        viewer.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    got = sorted((t for m in tf for t in ma.transforms_of(m)), key=lambda t: t[1])  # by child
+    assert [(parent, child, pose) for parent, child, _, pose in got] == [
+        (FIXED[rig], f"{rig}/channel", (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)) for rig in RIGS]
+    for rig in RIGS:
+        assert {m.header.frame_id for m in stamped[rig]} == {f"{rig}/channel"}
+        drift = [ma.drift_of(m) for m in stamped[rig]]
+        assert all(b[0] > a[0] for a, b in zip(drift, drift[1:]))
+        assert {v for _, v in drift} & set(plain[rig])   # the same values as the Float64
+    assert all(t % 50_000_000 == 0 for t, _ in (ma.drift_of(m) for m in stamped["rig2"]))
 
 
 def test_parameters_take_integers_and_every_refusal_is_logged_counted_and_warned(rigs):
@@ -370,7 +416,17 @@ def test_sigterm_and_sigint_end_the_rigs_cleanly(rigs):
                 topics=[f"/{rig}/particles/cloud"])}
             recorded = [st for _, _, _, m in reader.iter_decoded_messages(
                 topics=["/diagnostics"]) for st in ma.diagnostic_statuses(m)]
+            tf = [t for _, _, _, m in reader.iter_decoded_messages(topics=["/tf_static"])
+                  for t in ma.transforms_of(m)]
+            drift = {m.log_time: (d.data,) for _, _, m, d in reader.iter_decoded_messages(
+                topics=[f"/{rig}/drift_speed"])}
+            stamped = {m.log_time: ma.drift_of(d) for _, _, m, d in
+                       reader.iter_decoded_messages(topics=[f"/{rig}/drift_speed/stamped"])}
         assert frames == {f"{rig}/channel"}
+        assert [(p, c) for p, c, _, _ in tf] == [(FIXED[rig], f"{rig}/channel")]
+        # every drift value recorded twice, plain and stamped with its own log time
+        assert len(drift) > 10 and {t: (v,) for t, (_, v) in stamped.items()} == drift
+        assert all(t == stamp for t, (stamp, _) in stamped.items())
         # the first diagnostic comes before a second of running: its real-time factor is
         # not known yet and is left out rather than sent as NaN
         assert "real_time_factor" not in recorded[0].values
