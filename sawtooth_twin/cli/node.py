@@ -7,7 +7,6 @@ import socket
 import sys
 import time
 
-
 SPAWN = "--rerun-spawn"
 SPAWN_WAIT = 15.0  # [s wall] for a spawned viewer to listen
 

@@ -6,8 +6,8 @@ a viewer killed mid-run leaves the twin running to its end, its drop count risin
 ``/diagnostics``."""
 from __future__ import annotations
 
-import signal
 import os
+import signal
 import subprocess
 import sys
 import time
