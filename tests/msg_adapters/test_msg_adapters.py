@@ -12,11 +12,12 @@ import numpy as np
 import pytest
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import PoseArray, TwistStamped
 from rclpy.serialization import deserialize_message, serialize_message
 from rclpy.time import Time as RclpyTime
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2, PointField
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
 import msg_adapters as ma
@@ -430,3 +431,25 @@ def test_status_is_frozen_and_keeps_its_own_values():
     assert s.values == {"a": 1}
     with pytest.raises(AttributeError):
         s.level = "WARN"
+
+
+# ----------------------------------------------------------------------------- drift, tf
+def test_stamped_drift_round_trips_through_rclpy():
+    msg = ma.drift_twist(-0.0123, stamp_ns=3_033_330_000, frame_id="rig1/channel")
+    back = deserialize_message(serialize_message(msg), TwistStamped)
+    assert ma.drift_of(back) == (3_033_330_000, -0.0123)
+    assert back.header.frame_id == "rig1/channel"
+    assert (back.twist.linear.x, back.twist.linear.z) == (0.0, 0.0)
+    with pytest.raises(ValueError, match="drift must be finite"):
+        ma.drift_twist(math.nan, stamp_ns=0, frame_id="channel")
+
+
+def test_static_transform_is_the_identity_between_two_frames():
+    msg = ma.static_transform("world", "rig2/channel", stamp_ns=5)
+    back = deserialize_message(serialize_message(msg), TFMessage)
+    assert ma.transforms_of(back) == [("world", "rig2/channel", 5,
+                                       (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0))]
+    with pytest.raises(ValueError, match="two frames"):
+        ma.static_transform("channel", "channel", stamp_ns=0)
+    with pytest.raises(ValueError, match="non-empty"):
+        ma.static_transform("", "channel", stamp_ns=0)

@@ -274,13 +274,14 @@ BAD_AT_START = [
     (("-p", "overwrite:=3"), "parameter overwrite = 3 is not a bool"),
     (("-p", "frame_id:=/world"), "parameter frame_id = '/world'"),
     (("-p", "rerun:=http://localhost:9876"), "parameter rerun = 'http://localhost:9876': allowed "
-                                             "rerun:// or rerun+http://")]
+                                             "rerun:// or rerun+http://"),
+    (("-p", "fixed_frame_id:=channel"), "fixed_frame_id and frame_id are both 'channel'")]
 
 
 def test_a_bad_parameter_at_start_is_one_line_and_exit_2():
     """Row 2 of issue 11 at start: a value out of range (an integer, as typed, included) or of
     the wrong type ends twin_node with status 2 and one line naming it, before the scene is
-    built. (The programs run side by side.)"""
+    built (the pair of frames once it is read). (The programs run side by side.)"""
     programs = [ros_program("sawtooth_twin.ros.node", *args) for args, _ in BAD_AT_START]
     try:
         outs = [p.communicate(timeout=120)[0] for p in programs]
