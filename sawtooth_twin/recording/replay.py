@@ -185,19 +185,6 @@ def _wanted(topics: Topics) -> list[str]:
                         *topics.scalars.values()) if t is not None]
 
 
-def _recovery_warning(index: Index, path: Path, topics: Topics, total: int) -> str:
-    """What a streaming replay says on stderr: how much of the file is there."""
-    times = [t for cid, t in index.last_ns.items()
-             if cid in index.channels and index.channels[cid].topic in _wanted(topics)
-             and index.channels[cid].topic != topics.markers]
-    frames = sum(n for cid, n in (index.counts or {}).items()
-                 if cid in index.channels and index.channels[cid].topic == topics.cloud)
-    what = ("was cut short (no summary)" if not index.complete else
-            "has no valid summary section")
-    return (f"warning: {path} {what}: replaying the {total} complete messages up to "
-            f"t = {max(times) * 1e-9:.6g} s ({frames} sphere frames), read record by record")
-
-
 def _output(path: Path, rrd: str | Path | None, spawn: bool) -> Path | None:
     """The .rrd to write: as given, or beside the MCAP when there is no viewer either."""
     if rrd is None:
@@ -252,8 +239,9 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
                                   f"complete records: {exc}") from None
             raise
         sphere_radius, meta = _radius(index.metadata, path, radius)
-        if index.recovered:
-            print(_recovery_warning(index, path, topics, total), file=sys.stderr, flush=True)
+        warning = recording.cut_warning(_wanted(topics), doing="replaying")
+        if warning is not None:
+            print(warning, file=sys.stderr, flush=True)
         name = f"{path.stem} {topics.namespace}" if topics.namespace else path.stem
         sink = RerunSink(open_stream(name, rrd=rrd_path, spawn=spawn,
                                      layout=blueprint(topics.scalars)),
