@@ -100,12 +100,13 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     ``repeats`` loops of ``calls`` calls); stages a scene does not have are left out."""
     plan = sim.plan
     loops = _loops(plan.method == "gear5", plan.base, plan.drive, plan.periodic)
-    s, nl, prm = sim.state, sim.neighbours.copy(), sim.kernel_params
+    # the kernel's slot order: the neighbour lists name the spheres by slot
+    s, nl, prm = sim.kernel_state, sim.neighbours.copy(), sim.kernel_params
     n = s.trans.shape[1]
     tr = s.trans.copy()
     tr_f = tr.reshape(tr.shape[0], 2 * n)
     pos = s.trans[0].copy()
-    vel = sim.velocities
+    vel = s.trans[1] / sim.dt
     force = np.zeros((n, 2))
     v_f = np.zeros(2 * n)
     acc_f = tr_f[2] / prm.half_dt2  # the current accelerations: stacks stay ordinary
@@ -123,7 +124,8 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     fresh = s.copy()
     spheres = (fresh.trans, fresh.rot, fresh.anchor, fresh.image, fresh.rolling, fresh.slip_u,
                fresh.wall_since, fresh.wall_last)
-    scratch = (fresh.trans[0], vel.copy(), sim.spins, np.zeros((n, 2)), np.zeros((n, 2)))
+    scratch = (fresh.trans[0], vel.copy(), sim.order.to_slots(sim.spins), np.zeros((n, 2)),
+               np.zeros((n, 2)))
     force0 = np.zeros((n, 2))  # the contact forces of this state, for accelerations()
     loops["pairs"](1, pos, vel, force0, nl.pair_start, nl.pair_i, nl.pair_j, prm.period,
                    prm.diameter, prm.k_n, prm.gamma_m, prm.inv_d, nl.pair_since.copy(), step,

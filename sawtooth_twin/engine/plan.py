@@ -14,7 +14,8 @@ class Plan:
     friction with spin; drive: inertial shaking force; periodic: the corridor wraps along y;
     observe: record contact events (contact durations, post-collision angles); flush: run
     with subnormal numbers flushed to zero (``kernels/fpenv.py``; off only to measure what
-    that saves).
+    that saves); resort: re-sort the spheres in space at a neighbour-list rebuild
+    (``engine/ordering.py``; off to measure what that saves, and without pairs it does nothing).
     """
     method: str
     pairs: bool
@@ -24,11 +25,13 @@ class Plan:
     periodic: bool
     observe: bool
     flush: bool = True
+    resort: bool = True
 
     BLOCKS = ("pairs", "walls", "base", "drive", "periodic")
 
     @classmethod
-    def of(cls, scene: Scene, *, observe: bool = True, flush: bool = True) -> "Plan":
+    def of(cls, scene: Scene, *, observe: bool = True, flush: bool = True,
+           resort: bool = True) -> "Plan":
         """The plan of ``scene``: every block it has, recording events with ``observe``."""
         return cls(method=scene.integrator.method,
                    pairs=scene.particle_contacts is not None and scene.particles.count > 1,
@@ -36,11 +39,11 @@ class Plan:
                    base=scene.base is not None,
                    drive=scene.drive is not None,
                    periodic=scene.channel is not None,
-                   observe=observe, flush=flush)
+                   observe=observe, flush=flush, resort=resort)
 
     def variant(self, other: "Plan") -> "Plan":
         """``other``, checked to be this plan with blocks left out (a kernel variant: the same
-        scene run without a term); observe and flush are free. ValueError if it adds a block
+        scene run without a term); observe, flush and resort are free. ValueError if it adds a block
         or names another integrator (whose stacks have another depth)."""
         if other.method != self.method:
             raise ValueError(f"the plan's method {other.method!r} is not the scene's "

@@ -15,6 +15,7 @@ from .kernels.base import slave_rolling_spins
 from .kernels.layout import NO_DRIVE, DriveTerms, EventBuffers, Params, WorkArrays
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION, NeighbourList
+from .ordering import RESORT_STEPS, SphereOrder
 from .observables import (
     Estimate,
     contact_durations,
@@ -77,7 +78,10 @@ class Simulator:
       runaway speed stay on).
     - ``observe``: record contact events (durations, post-collision angles);
       ``flush_subnormals``: run the kernel with subnormal numbers flushed to zero
-      (``kernels/fpenv.py``; off only to measure what that saves).
+      (``kernels/fpenv.py``; off only to measure what that saves); ``resort``: re-sort the
+      spheres in memory by place now and then (``engine/ordering.py``; invisible to the user:
+      every array, event and error names the spheres by the user's numbers; off to measure
+      what it saves).
     - ``plan``: the kernel's compile-time shape, by default ``Plan.of(scene, observe=...,
       flush=...)``. A plan may leave out blocks the scene has (a benchmark's variant: the same
       scene with one term compiled out), never add one, and names the scene's integrator.
@@ -92,7 +96,8 @@ class Simulator:
     """
 
     def __init__(self, scene: Scene, *, check: bool = True, observe: bool = True,
-                 flush_subnormals: bool = True, plan: Plan | None = None,
+                 flush_subnormals: bool = True, resort: bool = True,
+                 plan: Plan | None = None,
                  kernel: Callable | None = None, sample_interval: float = 0.01,
                  list_capacity: int | None = None,
                  min_pair_events: int = MIN_PAIR_EVENTS) -> None:
@@ -100,7 +105,8 @@ class Simulator:
         if check:
             limits.check_scene(scene)
         self.scene = scene
-        self.plan = (Plan.of(scene, observe=observe, flush=flush_subnormals) if plan is None
+        self.plan = (Plan.of(scene, observe=observe, flush=flush_subnormals, resort=resort)
+                     if plan is None
                      else Plan.of(scene).variant(plan))
         self.geometry = (channel_geometry(scene.channel, scene.particles.radius)
                          if scene.channel is not None else None)
@@ -127,17 +133,21 @@ class Simulator:
         for stack in (trans, rot):
             stack[np.abs(stack) < np.finfo(stack.dtype).tiny] = 0.0
         slip = vel + p.radius * np.stack([-spin[:, 1], spin[:, 0]], axis=1)
-        self.state = State(trans=trans, rot=rot, anchor=np.zeros((n, 2)),
+        # the state in the kernel's slot order (self.order); ``state`` is the user's view
+        self._state = State(trans=trans, rot=rot, anchor=np.zeros((n, 2)),
                            image=np.zeros(n, np.int64),
                            rolling=np.hypot(slip[:, 0], slip[:, 1]) < 1e-9,
                            slip_u=np.zeros((n, 2)), wall_since=np.full(n, -1, np.int64),
                            wall_last=np.zeros((n, 4)), step=np.zeros(1, np.int64))
         if self.geometry is not None:
-            self.state.image[:] = np.floor_divide(pos[:, 1], self.geometry.period).astype(np.int64)
-            trans[0, :, 1] -= self.state.image * self.geometry.period
+            self._state.image[:] = np.floor_divide(pos[:, 1],
+                                                   self.geometry.period).astype(np.int64)
+            trans[0, :, 1] -= self._state.image * self.geometry.period
         # rolling spheres: spin angle = anchor + (-y / R, x / R), starting from angle 0
-        self.state.anchor[:, 0] = pos[:, 1] / p.radius
-        self.state.anchor[:, 1] = -pos[:, 0] / p.radius
+        self._state.anchor[:, 0] = pos[:, 1] / p.radius
+        self._state.anchor[:, 1] = -pos[:, 0] / p.radius
+        self.order = SphereOrder.identity(n)
+        self._view: State | None = None  # the user-order state, once ``state`` handed it out
         self._mean_y0 = float(np.mean(pos[:, 1]))
         self.neighbours = NeighbourList.empty(n, list_capacity, list_capacity)
         self._work = WorkArrays(scratch=np.zeros((4, n, 2)),  # kernel work arrays
@@ -160,7 +170,7 @@ class Simulator:
         self._n_samples = np.zeros(1, np.int64)
         self._sample_log: list[np.ndarray] = []
         self._advance(0)  # initial accelerations, and the guards on the initial state
-        s = self.state
+        s = self._state
         step_kernel.write_sample(s.trans, s.image, self._params.period, p.mass, 1.0 / dt, 0, dt,
                                  self._sample_buffer, self._n_samples)
 
@@ -186,45 +196,80 @@ class Simulator:
             wall_reach=wall_list_reach(p.radius),
             slip_hold=(3.5 * base.mu_d * base.gravity * self.dt
                        / INTEGRATORS[scene.integrator.method].damping_stable_h
-                       if base else 0.0))
+                       if base else 0.0),
+            resort_steps=RESORT_STEPS)
 
     # ------------------------------------------------------------------ public state
     @property
+    def state(self) -> State:
+        """The dynamic state, spheres in the user's order (as numbered by the scene). Live: its
+        arrays are this simulator's, written into before every run and refreshed after it, so
+        changing them changes the run (as a test's corruption of one entry does). While no one
+        has asked for it, the kernel's slot-order state is not copied at all."""
+        if self._view is None:
+            self._view = self._state.copy()
+            self._refresh_view()
+        return self._view
+
+    @property
+    def kernel_state(self) -> State:
+        """The state in the kernel's slot order, the order of :attr:`neighbours` (``order.ids``
+        maps slots to the user's numbers), for benchmarks that time kernel stages on it."""
+        self._take_view()
+        return self._state
+
+    def _refresh_view(self) -> None:
+        """Write the slot-order state into the user's view, if one was handed out."""
+        if self._view is None:
+            return
+        for name, a in vars(self._state).items():
+            getattr(self._view, name)[...] = (a if name == "step" else self.order.to_user(
+                a, axis=1 if name in ("trans", "rot") else 0))
+
+    def _take_view(self) -> None:
+        """Write the user's view (which may have been changed) into the slot-order state."""
+        if self._view is None:
+            return
+        for name, a in vars(self._view).items():
+            getattr(self._state, name)[...] = (a if name == "step" else self.order.to_slots(
+                a, axis=1 if name in ("trans", "rot") else 0))
+
+    @property
     def time(self) -> float:
         """Simulated time [s]."""
-        return int(self.state.step[0]) * self.dt
+        return int(self._state.step[0]) * self.dt
 
     @property
     def step_count(self) -> int:
         """Steps taken since the start."""
-        return int(self.state.step[0])
+        return int(self._state.step[0])
 
     @property
     def positions(self) -> np.ndarray:
         """(n, 2) [m] sphere centres, y wrapped into the channel's period (a copy)."""
-        return self.state.trans[0].copy()
+        return self.order.to_user(self._state.trans[0])
 
     @property
     def unwrapped_positions(self) -> np.ndarray:
         """(n, 2) [m] sphere centres with y counted across periods (a copy)."""
-        pos = self.state.trans[0].copy()
+        pos = self._state.trans[0].copy()
         if self.geometry is not None:
-            pos[:, 1] += self.state.image * self.geometry.period
-        return pos
+            pos[:, 1] += self._state.image * self.geometry.period
+        return self.order.to_user(pos)
 
     @property
     def velocities(self) -> np.ndarray:
         """(n, 2) [m/s] sphere velocities."""
-        return self.state.trans[1] / self.dt
+        return self.order.to_user(self._state.trans[1] / self.dt)
 
     def _spin_level(self, k: int) -> np.ndarray:
         """Level k of the spin stack, rolling spheres' written from their translation."""
-        s = self.state
+        s = self._state
         rot = s.rot.copy()
         if self.scene.base is not None:
             slave_rolling_spins(s.trans, rot, s.anchor, s.image, self._params.period, s.rolling,
                                 self.scene.particles.radius)
-        return rot[k]
+        return self.order.to_user(rot[k])
 
     @property
     def spins(self) -> np.ndarray:
@@ -286,7 +331,7 @@ class Simulator:
         copied in, the neighbour lists rebuilt and the accelerations evaluated again by this
         simulator's kernel, so a kernel variant (``plan=``) runs on exactly that state. The
         samples and events recorded so far stay this simulator's own."""
-        self.state.restore(state)
+        self.state.restore(state)  # the user's view: taken into the slots by _advance
         self.neighbours = NeighbourList.empty(self.scene.particles.count,
                                               self.neighbours.pair_capacity,
                                               self.neighbours.wall_i.shape[0])
@@ -323,15 +368,25 @@ class Simulator:
             self._pair_events = np.zeros((max(self._min_pair_events, need), 4))
 
     def _advance(self, nsteps: int) -> None:
+        self._take_view()
+        try:
+            self._advance_slots(nsteps)
+        finally:
+            self._refresh_view()
+
+    def _advance_slots(self, nsteps: int) -> None:
         self._drain_events()
         self._fit_event_buffers()
         logs = (self._pair_log, self._wall_log, self._sample_log)
-        checkpoint = (self.state.copy(), self.neighbours.copy(), [len(g) for g in logs])
+        checkpoint = (self._state.copy(), self.neighbours.copy(), self.order.copy(),
+                      [len(g) for g in logs])
         done = 0
         while True:
             status, steps, particle, value = self._call(nsteps - done)
             done += steps
-            self.state.step[0] += steps
+            self._state.step[0] += steps
+            if particle >= 0:
+                particle = self.order.ids[particle]  # the user's number
             self._drain_events()
             if status == step_kernel.NEIGHBOURS_FULL:
                 self.neighbours = self.neighbours.grown()
@@ -340,10 +395,11 @@ class Simulator:
                 # the buffers were drained before the call: they can never have room
                 raise RuntimeError("event buffers smaller than one step's events (a bug)")
             elif status in (step_kernel.NOT_FINITE, step_kernel.OVERLAP, step_kernel.RUNAWAY):
-                t = (int(self.state.step[0]) + 1) * self.dt
-                self.state.restore(checkpoint[0])
+                t = (int(self._state.step[0]) + 1) * self.dt
+                self._state.restore(checkpoint[0])
                 self.neighbours = checkpoint[1]
-                for log, keep in zip(logs, checkpoint[2]):
+                self.order = checkpoint[2]
+                for log, keep in zip(logs, checkpoint[3]):
                     del log[keep:]  # events and samples past the restored state
                 raise SimulationUnstable(self._describe(status, particle, value, t),
                                          time=t, particle=int(particle))
@@ -369,18 +425,32 @@ class Simulator:
         walls = self.geometry.walls.arrays if self.geometry is not None else _NO_WALLS
         buffers = EventBuffers(self._pair_events, self._n_pair, self._wall_events,
                                self._n_wall, self._sample_buffer, self._n_samples)
-        return self._kernel(nsteps, int(self.state.step[0]), self.state.kernel_arrays(),
-                            self.neighbours.kernel_arrays(), walls, buffers, self._work,
-                            self.sample_steps, self._params, self._drive)
+        return self._kernel(nsteps, int(self._state.step[0]), self._state.kernel_arrays(),
+                            self.neighbours.kernel_arrays(), self.order.kernel_arrays(), walls,
+                            buffers, self._work, self.sample_steps, self._params, self._drive)
 
     def _drain_events(self) -> None:
-        for buf, count, log in ((self._pair_events, self._n_pair, self._pair_log),
-                                (self._wall_events, self._n_wall, self._wall_log),
-                                (self._sample_buffer, self._n_samples, self._sample_log)):
-            k = int(count[0])
-            if k:
-                log.append(buf[:k].copy())
-                count[0] = 0
+        """Move the kernel's buffered events and samples to the logs: spheres renamed from
+        slots to the user's numbers (a pair as i < j), and the events of a step sorted by
+        sphere, so the log does not depend on the slot order."""
+        ids = self.order.ids
+        k = int(self._n_pair[0])
+        if k:
+            ev = self._pair_events[:k].copy()
+            a, b = ids[ev[:, 0].astype(np.int64)], ids[ev[:, 1].astype(np.int64)]
+            ev[:, 0], ev[:, 1] = np.minimum(a, b), np.maximum(a, b)
+            self._pair_log.append(ev[np.lexsort((ev[:, 1], ev[:, 0], ev[:, 3]))])
+            self._n_pair[0] = 0
+        k = int(self._n_wall[0])
+        if k:
+            ev = self._wall_events[:k].copy()
+            ev[:, 0] = ids[ev[:, 0].astype(np.int64)]
+            self._wall_log.append(ev[np.lexsort((ev[:, 0], ev[:, 2]))])
+            self._n_wall[0] = 0
+        k = int(self._n_samples[0])
+        if k:
+            self._sample_log.append(self._sample_buffer[:k].copy())
+            self._n_samples[0] = 0
 
     # ------------------------------------------------------------------ observables
     @property

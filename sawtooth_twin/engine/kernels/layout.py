@@ -8,12 +8,13 @@ Params = namedtuple("Params", [
     "dt", "inv_dt", "half_dt2", "period", "radius", "diameter", "inv_d", "inv_m", "mass",
     "r_over_inertia", "k_n", "gamma_m", "k_w", "gamma_mw", "mu_s_mg", "mu_d_mg",
     "max_overlap", "vmax_dt2", "cutoff", "half_skin2", "inv_bin", "wall_reach",
-    "slip_hold",
+    "slip_hold", "resort_steps",
 ])
 Params.__doc__ = """Scalars of a scene for the kernel, SI units; gamma_m = gamma_n m_eff [kg/s],
 r_over_inertia = R / I [1/(kg m)], mu_*_mg = mu m g [N], vmax_dt2 = (v_max dt)^2 [m^2],
 half_skin2 = (skin / 2)^2 [m^2], inv_bin: 1 / wall bin size [1/m], wall_reach = R + skin [m],
-slip_hold: slip [m/s] below which the sliding friction keeps its direction (base.kondic_friction)."""
+slip_hold: slip [m/s] below which the sliding friction keeps its direction (base.kondic_friction),
+resort_steps: least steps between two spatial re-sorts (int; ``engine/ordering.py``)."""
 
 StateArrays = namedtuple("StateArrays", [
     "trans", "rot", "anchor", "image", "rolling", "slip_u", "wall_since", "wall_last"])
@@ -27,6 +28,11 @@ ListArrays = namedtuple("ListArrays", [
 ListArrays.__doc__ = """The neighbour lists (see ``engine/neighbours.py``): the flat pair list
 with its contact start steps and the spare buffers of a rebuild, the flat wall-item list, the
 positions at the last build [m], and the flags stale (1,) bool and builds (1,) int64."""
+
+OrderArrays = namedtuple("OrderArrays", ["ids", "last_sort", "sorts"])
+OrderArrays.__doc__ = """The spheres' order (see ``engine/ordering.py``): ids (n,) int64 the
+user's number of the sphere in each kernel slot, last_sort (1,) int64 the step of the last
+re-sort, sorts (1,) int64 re-sorts so far."""
 
 EventBuffers = namedtuple("EventBuffers", [
     "pair_events", "n_pair", "wall_events", "n_wall", "samples", "n_samples"])

@@ -12,6 +12,7 @@ from .fpenv import FLUSH, FTZ_DAZ, read_mxcsr, write_mxcsr
 from .integrators import correct, correct_all, predict, predict_all
 from .jit import inline_kernel, kernel
 from .pairs import pair_forces
+from .reorder import resort_spheres
 from .walls import build_wall_items, wall_item_forces
 
 # EVENTS_FULL: an event or sample buffer is full (drain it and call again)
@@ -212,26 +213,29 @@ def make_step_kernel(plan, *, cache=True):
     PERIODIC = plan.periodic
     OBSERVE = plan.observe
     LISTS = PAIRS or WALLS  # neighbour structures with the skin rebuild rule
+    RESORT = plan.resort and PAIRS  # spatial re-sort at a rebuild (engine/ordering.py)
 
     @kernel(cache=cache)
-    def run_steps(nsteps, step0, state, neighbours, walls, buffers, workspace, sample_every, prm,
-                  drive):
+    def run_steps(nsteps, step0, state, neighbours, order, walls, buffers, workspace, sample_every,
+                  prm, drive):
         """Advance from step ``step0``. Returns (status, steps done, particle, value).
         After every step that is a multiple of ``sample_every`` a sample is written (see
         :func:`write_sample`).
         ``nsteps = 0`` only sets the accelerations r_2 from the forces of the current state,
         as an integrator needs before its first step.
 
-        state, neighbours, buffers, workspace, prm, drive: the named tuples of ``layout.py``
-        (StateArrays, ListArrays, EventBuffers, WorkArrays, Params, DriveTerms); walls:
-        ``walls.WallArrays``. The event buffers need room for a step's events, or the call
-        returns EVENTS_FULL at once.
+        state, neighbours, order, buffers, workspace, prm, drive: the named tuples of
+        ``layout.py`` (StateArrays, ListArrays, OrderArrays, EventBuffers, WorkArrays, Params,
+        DriveTerms); walls: ``walls.WallArrays``. The event buffers need room for a step's
+        events, or the call returns EVENTS_FULL at once. Spheres are named by their slots
+        (``order.ids`` gives the user's numbers), in the events and the particle returned too.
         """
         tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last = state
         (pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since, wall_start,
          wall_i, wall_item, ref_pos, stale, builds) = neighbours
         pair_events, n_pair_events, wall_events, n_wall_events, samples, n_samples = buffers
         scratch, touched = workspace
+        ids, last_sort, sorts = order
         n = tr.shape[1]
         m = 2 * n
         period = prm.period if PERIODIC else 0.0
@@ -283,6 +287,10 @@ def make_step_kernel(plan, *, cache=True):
                 if WALLS and wall_events.shape[0] - n_wall_events[0] < n:
                     return EVENTS_FULL, s, -1, 0.0
             if LISTS and stale[0]:
+                if RESORT and step - last_sort[0] >= prm.resort_steps:
+                    resort_spheres(spheres, ids, prm.cutoff, period, pairs, events)
+                    last_sort[0] = step
+                    sorts[0] += 1
                 if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs,
                                      walls, wall_list, ref_pos):
                     return NEIGHBOURS_FULL, s, -1, 0.0
