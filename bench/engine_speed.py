@@ -10,7 +10,9 @@ stage of the step timed alone on the standard state (bench/stages.py),
 (4) compile time of a kernel into an empty cache and its load time from the cache, and (5)
 whether this CPU pays for subnormal numbers: the standard scene with gear5 run once more with
 the kernel's FTZ/DAZ bits off (kernels/fpenv.py), and the count of subnormal entries left in
-the state after the standard runs (0: the flush works). Runs of different
+the state after the standard runs (0: the flush works), and (6) what the spatial re-sort
+saves: the standard scene with gear5 once more without it (engine/ordering.py; bench/resort.py
+measures it at the workload sizes too). Runs of different
 variants alternate and each figure is the median of the repeats (the machine is shared and
 noisy). Prints and records the CPU model. Writes docs/benchmarks/engine_speed.{csv,md,png}.
 """
@@ -106,7 +108,8 @@ def main() -> None:
     print("== standard scene, fill 0.6", flush=True)
     sims = {m: warmed(standard(m), 0.5) for m in ("gear5", "verlet")}
     variants = {**sims, "gear5, FTZ/DAZ off": warmed(standard("gear5"), 0.5,
-                                                     flush_subnormals=False)}
+                                                     flush_subnormals=False),
+                "gear5, re-sort off": warmed(standard("gear5"), 0.5, resort=False)}
     n = sims["gear5"].scene.particles.count
     for m, per_s in measure(variants, seconds, args.repeats).items():
         rows.append(speed_row("standard", m, n, per_s, variants[m].dt))

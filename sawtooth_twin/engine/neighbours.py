@@ -35,7 +35,8 @@ class NeighbourList:
 
     Pairs: pair_start (n + 1,) int64 row offsets: the pairs of sphere i are entries
     pair_start[i] to pair_start[i + 1] - 1 (pair_start[n] pairs in all) of pair_i, pair_j
-    (cap,) int64, sphere indices with i < j; pair_since (cap,) int64 the step at which a
+    (cap,) int64, sphere indices with i < j (the kernel's slots, ``engine/ordering.py``: the
+    Simulator's ``order.ids`` maps them to the user's numbers); pair_since (cap,) int64 the step at which a
     listed pair came into contact (-1: not in contact). spare_start, spare_j, spare_since:
     buffers of the same shapes that hold the previous list during a rebuild (contact start
     steps are carried over from it).

@@ -68,7 +68,11 @@ class Simulator:
 
     Public arrays are copies in the container frame: ``positions`` (n, 2) [m] wrapped into the
     periodic channel, ``unwrapped_positions`` (n, 2) [m], ``velocities`` (n, 2) [m/s], ``spins``
-    (n, 2) [rad/s] (w_x, w_y). ``time`` [s]. ``tracers``: (n,) bool.
+    (n, 2) [rad/s] (w_x, w_y). ``time`` [s]. ``tracers``: (n,) bool. All of them, ``state``,
+    the contact events and the particle an error names are in the user's numbering (the
+    scene's order), whatever order the kernel keeps the spheres in (``order``, a
+    :class:`~.ordering.SphereOrder`); only ``neighbours`` and ``kernel_state`` are in the
+    kernel's slots.
 
     Options (keyword only):
 
@@ -244,32 +248,43 @@ class Simulator:
         """Steps taken since the start."""
         return int(self._state.step[0])
 
+    def _read(self) -> tuple[State, Callable[[np.ndarray], np.ndarray]]:
+        """The state the public arrays are read from, and how to put an array of it into the
+        user's order (a copy): the handed-out view as it is (it may have been changed since
+        the last run), else the slot-order state translated."""
+        if self._view is not None:
+            return self._view, np.copy
+        return self._state, self.order.to_user
+
     @property
     def positions(self) -> np.ndarray:
         """(n, 2) [m] sphere centres, y wrapped into the channel's period (a copy)."""
-        return self.order.to_user(self._state.trans[0])
+        s, user = self._read()
+        return user(s.trans[0])
 
     @property
     def unwrapped_positions(self) -> np.ndarray:
         """(n, 2) [m] sphere centres with y counted across periods (a copy)."""
-        pos = self._state.trans[0].copy()
+        s, user = self._read()
+        pos = s.trans[0].copy()
         if self.geometry is not None:
-            pos[:, 1] += self._state.image * self.geometry.period
-        return self.order.to_user(pos)
+            pos[:, 1] += s.image * self.geometry.period
+        return user(pos)
 
     @property
     def velocities(self) -> np.ndarray:
         """(n, 2) [m/s] sphere velocities."""
-        return self.order.to_user(self._state.trans[1] / self.dt)
+        s, user = self._read()
+        return user(s.trans[1] / self.dt)
 
     def _spin_level(self, k: int) -> np.ndarray:
         """Level k of the spin stack, rolling spheres' written from their translation."""
-        s = self._state
+        s, user = self._read()
         rot = s.rot.copy()
         if self.scene.base is not None:
             slave_rolling_spins(s.trans, rot, s.anchor, s.image, self._params.period, s.rolling,
                                 self.scene.particles.radius)
-        return self.order.to_user(rot[k])
+        return user(rot[k])
 
     @property
     def spins(self) -> np.ndarray:

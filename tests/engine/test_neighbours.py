@@ -85,7 +85,8 @@ def test_rebuild_rule_keeps_every_contact_listed():
     period = sim.geometry.period
     for _ in range(10):
         sim.run(0.05)
-        touching = brute_force_pairs(sim.positions, 2 * R, period)
+        # the lists name the spheres by their kernel slots (engine/ordering.py)
+        touching = brute_force_pairs(sim.kernel_state.trans[0], 2 * R, period)
         assert touching <= listed_pairs(sim.neighbours)
     assert sim.neighbours.builds[0] > 1
 

@@ -35,8 +35,10 @@ def machine_code_size(plan: Plan) -> int:
     return fresh.inspect_asm(sig).count("\n")
 
 
-@pytest.mark.parametrize("block", ["base", "walls", "drive", "observe"])
+@pytest.mark.parametrize("block", ["base", "walls", "drive", "observe", "resort"])
 def test_absent_block_is_absent_code(block):
-    full = Plan.of(Scene.from_dict(FULL))
+    # Compared without the re-sort (unless it is the block): its permutation code, about 4000
+    # lines that LLVM inlines, shifts the kernel's layout by more than the drive term's 20.
+    full = dataclasses.replace(Plan.of(Scene.from_dict(FULL)), resort=block == "resort")
     without = dataclasses.replace(full, **{block: False})
     assert machine_code_size(without) < machine_code_size(full)

@@ -1,0 +1,124 @@
+"""What the spatial re-sort (engine/ordering.py) saves: ns per particle-step with it on and off.
+
+Usage (from the repository root):
+    .venv/bin/python bench/resort.py [--sizes 2000 10000] [--repeats 7] [--methods verlet gear5]
+
+Cases: the standard scene (126 spheres, bench/engine_speed.py's, after 0.5 s) and the
+bench-lammps workload (bench/lammps/workload.py, the engine alone, after its 0.4 s warm-up) at
+each size, each in two numberings: as built (the engine and the workload number spheres along
+the channel, so the order starts sorted) and shuffled (the same state with the spheres
+renumbered at random, as a scene listing its positions in any order would be). For each case
+one warmed state is handed (``set_state``) to a simulator with the re-sort and one without;
+their runs alternate, each of about ``--particle-steps`` particle-steps, and each figure is the
+median of the repeats, the ratio the median of the repeats' off / on ratios (the machine is
+shared and noisy). Prints the CPU model; writes docs/benchmarks/resort.{md,json}.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from bench.cpu import cpu_model  # noqa: E402
+from bench.engine_speed import standard  # noqa: E402
+from bench.lammps.workload import Workload  # noqa: E402
+from sawtooth_twin import Scene, Simulator  # noqa: E402
+from sawtooth_twin.engine.state import State  # noqa: E402
+
+OUT = ROOT / "docs" / "benchmarks"
+
+
+def renumbered(state: State, new_to_old: np.ndarray) -> State:
+    """``state`` with sphere k the old sphere new_to_old[k]."""
+    return State(**{name: (a.copy() if name == "step" else np.take(
+        a, new_to_old, axis=1 if name in ("trans", "rot") else 0))
+        for name, a in vars(state).items()})
+
+
+def case(scene: Scene, warmup: float, shuffle: bool) -> dict[str, Simulator]:
+    """Simulators with the re-sort on and off, both at one warmed state."""
+    warm = Simulator(scene, resort=False)
+    warm.run(warmup)
+    state = warm.state
+    if shuffle:
+        state = renumbered(state, np.random.default_rng(0).permutation(len(warm.tracers)))
+    sims = {}
+    for name, resort in (("on", True), ("off", False)):
+        sims[name] = Simulator(scene, resort=resort)
+        sims[name].set_state(state)
+    return sims
+
+
+def measure(sims: dict[str, Simulator], steps: int, repeats: int) -> dict:
+    n = len(sims["on"].tracers)
+    ns = {k: [] for k in sims}
+    for name, sim in sims.items():
+        sim.run_steps(max(1, steps // 10))  # the first re-sort, and caches warm
+    for _ in range(repeats):
+        for name, sim in sims.items():
+            t0 = time.perf_counter()
+            sim.run_steps(steps)
+            ns[name].append((time.perf_counter() - t0) / (steps * n) * 1e9)
+    on = sims["on"]
+    pairs = on.neighbours.pairs()
+    return {"spheres": n, "steps": steps, "on": statistics.median(ns["on"]),
+            "off": statistics.median(ns["off"]),
+            "ratio": statistics.median(b / a for a, b in zip(ns["on"], ns["off"])),
+            "runs_on": ns["on"], "runs_off": ns["off"], "sorts": int(on.order.sorts[0]),
+            "builds": int(on.neighbours.builds[0]),
+            "slot_gap_on": float(np.median(np.abs(pairs[:, 0] - pairs[:, 1]))),
+            "slot_gap_off": float(np.median(np.abs(np.diff(sims["off"].neighbours.pairs(),
+                                                             axis=1))))}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[2000, 10000])
+    ap.add_argument("--methods", nargs="+", default=["verlet", "gear5"])
+    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--particle-steps", type=float, default=1e7)
+    args = ap.parse_args()
+    cpu = cpu_model()
+    print(f"CPU: {cpu}", flush=True)
+    rows = []
+    for method in args.methods:
+        cases = [("standard scene", standard(method), 0.5)]
+        cases += [("workload", Scene.from_dict(Workload(n).scene_dict(method)), 0.4)
+                  for n in args.sizes]
+        for label, scene, warmup in cases:
+            for shuffle in (False, True):
+                sims = case(scene, warmup, shuffle)
+                n = len(sims["on"].tracers)
+                r = measure(sims, max(200, round(args.particle_steps / n)), args.repeats)
+                r.update(case=label, method=method,
+                         numbering="shuffled" if shuffle else "as built")
+                rows.append(r)
+                print(f"  {method:6s} {label:14s} {n:6d} spheres, {r['numbering']:8s}: "
+                      f"re-sort on {r['on']:5.1f}, off {r['off']:5.1f} ns per particle-step, "
+                      f"off/on {r['ratio']:.3f} (median slot gap of a pair on {r['slot_gap_on']:g},"
+                      f" off {r['slot_gap_off']:g}; {r['sorts']} re-sorts)", flush=True)
+    command = " ".join([".venv/bin/python", "bench/resort.py", *sys.argv[1:]])
+    lines = [f"`{command}` on {cpu}, {time.strftime('%Y-%m-%d')}: medians of "
+             f"{args.repeats} alternating runs each.", "",
+             "| method | case | spheres | numbering | re-sort on (ns/ps) | off (ns/ps) | off/on "
+             "| median slot gap of a listed pair, on / off |", "|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['method']} | {r['case']} | {r['spheres']} | {r['numbering']} | "
+              f"{r['on']:.1f} | {r['off']:.1f} | {r['ratio']:.3f} | "
+              f"{r['slot_gap_on']:g} / {r['slot_gap_off']:g} |" for r in rows]
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / "resort.md").write_text("\n".join(lines) + "\n")
+    (OUT / "resort.json").write_text(json.dumps({"cpu": cpu, "command": command,
+                                                 "rows": rows}, indent=1))
+    print(f"wrote {OUT}/resort.md, .json")
+
+
+if __name__ == "__main__":
+    main()
