@@ -31,6 +31,8 @@ from bench.cpu import cpu_model  # noqa: E402
 from bench.engine_speed import standard  # noqa: E402
 from bench.lammps.workload import Workload  # noqa: E402
 from sawtooth_twin import Scene, Simulator  # noqa: E402
+from sawtooth_twin.engine.kernels.cell_list import build_neighbours  # noqa: E402
+from sawtooth_twin.engine.kernels.reorder import resort_spheres  # noqa: E402
 from sawtooth_twin.engine.state import State  # noqa: E402
 
 OUT = ROOT / "docs" / "benchmarks"
@@ -58,25 +60,56 @@ def case(scene: Scene, warmup: float, shuffle: bool) -> dict[str, Simulator]:
 
 
 def measure(sims: dict[str, Simulator], steps: int, repeats: int) -> dict:
+    """Both simulators advance by the same steps in turn (so at the same drive phase: the cost
+    of a step follows the phase), which goes first alternating; wall and CPU time."""
     n = len(sims["on"].tracers)
     ns = {k: [] for k in sims}
+    cpu = {k: [] for k in sims}
     for name, sim in sims.items():
         sim.run_steps(max(1, steps // 10))  # the first re-sort, and caches warm
-    for _ in range(repeats):
-        for name, sim in sims.items():
-            t0 = time.perf_counter()
-            sim.run_steps(steps)
+    for r in range(repeats):
+        for name in (("on", "off") if r % 2 == 0 else ("off", "on")):
+            t0, c0 = time.perf_counter(), time.process_time()
+            sims[name].run_steps(steps)
             ns[name].append((time.perf_counter() - t0) / (steps * n) * 1e9)
+            cpu[name].append((time.process_time() - c0) / (steps * n) * 1e9)
     on = sims["on"]
     pairs = on.neighbours.pairs()
     return {"spheres": n, "steps": steps, "on": statistics.median(ns["on"]),
             "off": statistics.median(ns["off"]),
             "ratio": statistics.median(b / a for a, b in zip(ns["on"], ns["off"])),
-            "runs_on": ns["on"], "runs_off": ns["off"], "sorts": int(on.order.sorts[0]),
+            "cpu_ratio": statistics.median(b / a for a, b in zip(cpu["on"], cpu["off"])),
+            "runs_on": ns["on"], "runs_off": ns["off"], "cpu_on": cpu["on"],
+            "cpu_off": cpu["off"], "sorts": int(on.order.sorts[0]),
             "builds": int(on.neighbours.builds[0]),
             "slot_gap_on": float(np.median(np.abs(pairs[:, 0] - pairs[:, 1]))),
             "slot_gap_off": float(np.median(np.abs(np.diff(sims["off"].neighbours.pairs(),
-                                                             axis=1))))}
+                                                             axis=1)))),
+            **resort_cost(on)}
+
+
+def resort_cost(sim: Simulator, calls: int = 20) -> dict:
+    """ns per sphere of one re-sort (kernels/reorder.py) and of one pair-list build, each on
+    copies of ``sim``'s arrays (best of ``calls``)."""
+    s, nl = sim.kernel_state.copy(), sim.neighbours.copy()
+    prm = sim.kernel_params
+    n = s.trans.shape[1]
+    events = (np.zeros((1, 4)), np.zeros(1, np.int64), np.zeros((1, 7)), np.zeros(1, np.int64))
+    pairs = (nl.pair_start, nl.pair_i, nl.pair_j, nl.pair_since, nl.spare_start, nl.spare_j,
+             nl.spare_since)
+    ids = sim.order.ids.copy()
+    spheres = (s.trans, s.rot, s.anchor, s.image, s.rolling, s.slip_u, s.wall_since,
+               s.wall_last)
+    best = {"resort_ns_per_sphere": np.inf, "build_ns_per_sphere": np.inf}
+    for _ in range(calls):
+        t0 = time.perf_counter()
+        resort_spheres(spheres, ids, prm.cutoff, prm.period, pairs, events)
+        t1 = time.perf_counter()
+        build_neighbours(s.trans[0], prm.cutoff, prm.period, *pairs[:3], True, *pairs[3:])
+        t2 = time.perf_counter()
+        best["resort_ns_per_sphere"] = min(best["resort_ns_per_sphere"], (t1 - t0) / n * 1e9)
+        best["build_ns_per_sphere"] = min(best["build_ns_per_sphere"], (t2 - t1) / n * 1e9)
+    return best
 
 
 def main() -> None:
@@ -103,16 +136,24 @@ def main() -> None:
                 rows.append(r)
                 print(f"  {method:6s} {label:14s} {n:6d} spheres, {r['numbering']:8s}: "
                       f"re-sort on {r['on']:5.1f}, off {r['off']:5.1f} ns per particle-step, "
-                      f"off/on {r['ratio']:.3f} (median slot gap of a pair on {r['slot_gap_on']:g},"
-                      f" off {r['slot_gap_off']:g}; {r['sorts']} re-sorts)", flush=True)
+                      f"off/on {r['ratio']:.3f} (CPU time {r['cpu_ratio']:.3f}; median slot gap "
+                      f"of a pair on {r['slot_gap_on']:g}, off {r['slot_gap_off']:g}; "
+                      f"{r['sorts']} re-sorts in {r['builds']} builds; one re-sort "
+                      f"{r['resort_ns_per_sphere']:.0f}, one pair build "
+                      f"{r['build_ns_per_sphere']:.0f} ns per sphere)", flush=True)
     command = " ".join([".venv/bin/python", "bench/resort.py", *sys.argv[1:]])
     lines = [f"`{command}` on {cpu}, {time.strftime('%Y-%m-%d')}: medians of "
-             f"{args.repeats} alternating runs each.", "",
+             f"{args.repeats} alternating runs each; off/on: the median of the repeats' ratios, "
+             "on wall and on CPU time; a re-sort and a pair-list build timed alone.", "",
              "| method | case | spheres | numbering | re-sort on (ns/ps) | off (ns/ps) | off/on "
-             "| median slot gap of a listed pair, on / off |", "|---|---|---|---|---|---|---|---|"]
+             "| off/on, CPU time | median slot gap of a listed pair, on / off | re-sorts / builds "
+             "| one re-sort, one build (ns/sphere) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     lines += [f"| {r['method']} | {r['case']} | {r['spheres']} | {r['numbering']} | "
-              f"{r['on']:.1f} | {r['off']:.1f} | {r['ratio']:.3f} | "
-              f"{r['slot_gap_on']:g} / {r['slot_gap_off']:g} |" for r in rows]
+              f"{r['on']:.1f} | {r['off']:.1f} | {r['ratio']:.3f} | {r['cpu_ratio']:.3f} | "
+              f"{r['slot_gap_on']:g} / {r['slot_gap_off']:g} | {r['sorts']} / {r['builds']} | "
+              f"{r['resort_ns_per_sphere']:.0f}, {r['build_ns_per_sphere']:.0f} |"
+              for r in rows]
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "resort.md").write_text("\n".join(lines) + "\n")
     (OUT / "resort.json").write_text(json.dumps({"cpu": cpu, "command": command,
