@@ -3,9 +3,10 @@
 Usage (from the repository root):
     .venv/bin/python bench/resort.py [--sizes 2000 10000] [--repeats 7] [--methods verlet gear5]
 
-Cases: the standard scene (126 spheres, bench/engine_speed.py's, after 0.5 s) and the
-bench-lammps workload (bench/lammps/workload.py, the engine alone, after its 0.4 s warm-up) at
-each size, each in two numberings: as built (the engine and the workload number spheres along
+Cases: the standard scene (126 spheres, bench/engine_speed.py's, after 0.5 s), the same
+sawtooth channel with ``--channel-cells`` cells (10,004 spheres, engine_speed's scaling
+rows, after 0.2 s) and the bench-lammps workload (bench/lammps/workload.py, the engine alone,
+after its 0.4 s warm-up) at each size, each in two numberings: as built (the engine and the workload number spheres along
 the channel, so the order starts sorted) and shuffled (the same state with the spheres
 renumbered at random, as a scene listing its positions in any order would be). For each case
 one warmed state is handed (``set_state``) to a simulator with the re-sort and one without;
@@ -116,6 +117,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[2000, 10000])
     ap.add_argument("--methods", nargs="+", default=["verlet", "gear5"])
+    ap.add_argument("--channel-cells", type=int, nargs="*", default=[794],
+                    help="sawtooth channels of this many cells at fill 0.6 (794: 10,004 spheres)")
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--particle-steps", type=float, default=1e7)
     args = ap.parse_args()
@@ -124,6 +127,8 @@ def main() -> None:
     rows = []
     for method in args.methods:
         cases = [("standard scene", standard(method), 0.5)]
+        cases += [("sawtooth channel", standard(method, cells=c), 0.2)
+                  for c in args.channel_cells]
         cases += [("workload", Scene.from_dict(Workload(n).scene_dict(method)), 0.4)
                   for n in args.sizes]
         for label, scene, warmup in cases:
@@ -134,7 +139,7 @@ def main() -> None:
                 r.update(case=label, method=method,
                          numbering="shuffled" if shuffle else "as built")
                 rows.append(r)
-                print(f"  {method:6s} {label:14s} {n:6d} spheres, {r['numbering']:8s}: "
+                print(f"  {method:6s} {label:16s} {n:6d} spheres, {r['numbering']:8s}: "
                       f"re-sort on {r['on']:5.1f}, off {r['off']:5.1f} ns per particle-step, "
                       f"off/on {r['ratio']:.3f} (CPU time {r['cpu_ratio']:.3f}; median slot gap "
                       f"of a pair on {r['slot_gap_on']:g}, off {r['slot_gap_off']:g}; "

@@ -15,7 +15,6 @@ from .kernels.base import slave_rolling_spins
 from .kernels.layout import NO_DRIVE, DriveTerms, EventBuffers, Params, WorkArrays
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION, NeighbourList
-from .ordering import RESORT_STEPS, SphereOrder
 from .observables import (
     Estimate,
     contact_durations,
@@ -23,6 +22,7 @@ from .observables import (
     mean_estimate,
     post_collision_angles,
 )
+from .ordering import RESORT_STEPS, SphereOrder
 from .plan import Plan
 from .scene import Drive, Scene
 from .state import State
