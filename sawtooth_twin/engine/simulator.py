@@ -218,7 +218,9 @@ class Simulator:
     @property
     def kernel_state(self) -> State:
         """The state in the kernel's slot order, the order of :attr:`neighbours` (``order.ids``
-        maps slots to the user's numbers), for benchmarks that time kernel stages on it."""
+        maps slots to the user's numbers), for benchmarks that time kernel stages on it. To be
+        read: once ``state`` has been handed out, a run starts from that view, so changes go
+        through ``state``."""
         self._take_view()
         return self._state
 
