@@ -258,8 +258,14 @@ def test_drive_parameters_show_the_drive_in_force(rigs):
         return [m for m in lab.logs("rig1.shaker_commander") if "amplitude 0.01" in m]
     wait_for(sent, "the commander's log line")
     assert len(sent()) == 1
-    t_sent = float(sent()[0].split("t = ")[1].split(" s")[0])
-    assert 1.5 <= t_sent < 2.0  # on rig1's clock, which it follows as soon as it ticks
+    def t_of(line: str) -> float:
+        return float(line.split("t = ")[1].split(" s")[0])
+    t_sent = t_of(sent()[0])
+    t_first = t_of([m for m in lab.logs("rig1.shaker_commander") if "amplitude 0.0075" in m][0])
+    # On rig1's clock, which it follows as soon as it ticks: at 1.5 s, or at once with the
+    # profile's first command when rig1's topics were matched later than that (a loaded host)
+    assert 1.5 <= t_sent and (t_sent < 2.0 or t_sent == t_first), (t_sent, t_first)
+    assert round(t_sent * 30, 2).is_integer()   # on rig1's 30 Hz frame grid
 
 
 BAD_UPDATES = [("amplitude", 0.2), ("amplitude", math.nan), ("amplitude", math.inf),
@@ -440,4 +446,5 @@ def test_sigterm_and_sigint_end_the_rigs_cleanly(rigs):
         commands = [(m.log_time, d.data) for _, _, m, d in reader.iter_decoded_messages(
             topics=["/rig1/shaker/amplitude"])]
     assert [v for _, v in commands][:2] == [0.0075, 0.01]
-    assert 1.5e9 <= commands[1][0] < 2.0e9
+    assert 1.5e9 <= commands[1][0] and (commands[1][0] < 2.0e9
+                                        or commands[1][0] == commands[0][0])
