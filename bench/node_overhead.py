@@ -4,8 +4,10 @@ Usage (from the repository root):
     .venv/bin/python bench/node_overhead.py [--seconds S] [--repeats K] [--rate HZ]
         [--pace SECONDS]
 
-Three variants advance the same standard scene by the same frames, alternating, K repeats,
-medians of the wall time per simulated second:
+Four variants advance the same standard scene by the same frames, alternating, K repeats:
+medians of the wall time per simulated second, and the cost over the engine as the median of
+the repeats' ratios (each repeat runs every variant back to back, so a host whose speed drifts
+between repeats, as this shared one does, moves both sides of a ratio alike):
   engine     Twin.advance(): Simulator.run_steps over the frame's steps, nothing else;
   node       TwinNode.step_frame(): the frame's arrays, the drift window, and publishing
              PoseArray, PointCloud2, Float64, /clock (and /diagnostics once a second);
@@ -54,7 +56,7 @@ OUT = ROOT / "docs" / "benchmarks"
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per run")
-    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--repeats", type=int, default=15)
     ap.add_argument("--rate", type=float, default=30.0, help="publish rate [Hz]")
     ap.add_argument("--pace", type=float, default=20.0,
                     help="simulated seconds of the paced twin_node run (0: skip it)")
@@ -97,16 +99,21 @@ def main() -> None:
             f"{k} {v[-1]:.3f} s/s" for k, v in times.items()), flush=True)
     med = {k: statistics.median(v) for k, v in times.items()}
     rows = [{"variant": k, "wall_per_simulated_s": v, "real_time_factor": 1 / v,
-             "overhead_vs_engine": v / med["engine"] - 1} for k, v in med.items()]
+             "overhead_vs_engine": statistics.median(
+                 a / b for a, b in zip(times[k], times["engine"])) - 1,
+             "overhead_vs_node": statistics.median(
+                 a / b for a, b in zip(times[k], times["node"])) - 1}
+            for k, v in med.items()]
     command = " ".join([".venv/bin/python", "bench/node_overhead.py", *sys.argv[1:]])
     lines = [f"`{command}` on {cpu}, {time.strftime('%Y-%m-%d')}.", "",
              f"Publishing at {args.rate:g} Hz of simulated time, standard scene (126 spheres, "
-             f"gear5), medians of {args.repeats} alternating runs of {args.seconds:g} s:",
-             "", "| variant | wall s per simulated s | x real time | cost over the engine |",
-             "|---|---|---|---|"]
+             f"gear5), medians of {args.repeats} alternating runs of {args.seconds:g} s (the "
+             "cost: the median of the repeats' ratios):",
+             "", "| variant | wall s per simulated s | x real time | cost over the engine | "
+             "over the node |", "|---|---|---|---|---|"]
     lines += [f"| {r['variant']} | {r['wall_per_simulated_s']:.3f} | "
-              f"{r['real_time_factor']:.2f} | {100 * r['overhead_vs_engine']:+.1f} % |"
-              for r in rows]
+              f"{r['real_time_factor']:.2f} | {100 * r['overhead_vs_engine']:+.1f} % | "
+              f"{100 * r['overhead_vs_node']:+.1f} % |" for r in rows]
     stream = nodes["node+rerun"].live
     for n in nodes.values():
         n.destroy_node()   # the live stream sends what it holds, then closes

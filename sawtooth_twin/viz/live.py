@@ -4,8 +4,9 @@ that a slow or absent viewer never holds up the physics.
 The node offers every message it publishes (topic key, message, simulated time [ns]) to
 :meth:`LiveStream.offer`, which never blocks: the message joins a bounded queue of ``queue``
 messages, and when the queue is full its oldest message is dropped and counted. The worker
-takes what has queued, logs it through ``feed.py`` (the replay's road, so live and replay show
-the same thing) and flushes the stream, waiting at most ``flush_timeout`` for the viewer.
+takes what has queued (at most every ``batch_period`` seconds), logs it through ``feed.py`` (the
+replay's road, so live and replay show the same thing) and flushes the stream, waiting at most
+``flush_timeout`` for the viewer.
 
 A flush that fails (the viewer too slow, gone, or never there) marks the stream disconnected.
 The worker then drops what it takes (counted), so nothing piles up in rerun's own buffers
@@ -27,6 +28,8 @@ from .sink import SERIES, RerunSink, blueprint, open_stream
 from .url import checked_url, host_port
 
 QUEUE = 256            # messages waiting for the worker (~4 s of frames at 30 Hz)
+BATCH_PERIOD = 0.05    # [s wall] at least this between batches: 20 updates a second, and the
+                       # worker's CPU (which slows the kernel's core too) a third of unbatched
 FLUSH_TIMEOUT = 2.0    # [s wall] longest wait for the viewer to take a batch
 RETRY = 2.0            # [s wall] between connection attempts while disconnected
 STATIC = ("markers",)  # topic keys whose latest message a new connection gets again
@@ -51,15 +54,17 @@ class LiveStream:
     :func:`url.host_port`, ValueError otherwise).
 
     name: the recording's name in the viewer; radius [m]: the spheres' radius; velocities:
-    add velocity arrows; scene_yaml: shown as a text document. ``queue``, ``flush_timeout``
-    [s] and ``retry`` [s]: see the module docstring. Call :meth:`close` at the end.
+    add velocity arrows; scene_yaml: shown as a text document. ``queue``, ``batch_period``
+    [s], ``flush_timeout`` [s] and ``retry`` [s]: see the module docstring. Call :meth:`close`
+    at the end.
     """
 
     def __init__(self, url: str, *, name: str, radius: float, velocities: bool = False,
                  scene_yaml: str | None = None, queue: int = QUEUE,
-                 flush_timeout: float = FLUSH_TIMEOUT, retry: float = RETRY) -> None:
+                 batch_period: float = BATCH_PERIOD, flush_timeout: float = FLUSH_TIMEOUT,
+                 retry: float = RETRY) -> None:
         self.url = checked_url(url)
-        self.flush_timeout, self.retry = flush_timeout, retry
+        self.batch_period, self.flush_timeout, self.retry = batch_period, flush_timeout, retry
         self._layout = blueprint(SERIES.values())
         self._rec = open_stream(name, url=self.url, layout=self._layout)
         self._name = name
@@ -133,7 +138,11 @@ class LiveStream:
                 self._connected = False
 
     def _stream(self) -> None:
+        last = -float("inf")
         while True:
+            if not self._closing:
+                time.sleep(max(0.0, last + self.batch_period - time.monotonic()))
+            last = time.monotonic()
             batch, closing = self._take()
             for key, msg, t_ns in batch:
                 if key in STATIC:
