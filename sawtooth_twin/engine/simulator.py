@@ -63,6 +63,14 @@ def rolling_start(speed: float, radius: float,
     return vel, np.stack([-vel[:, 1], vel[:, 0]], axis=1) / radius
 
 
+def _permuted_copy(src: State, dst: State, permute: Callable) -> None:
+    """dst's arrays := src's, the spheres reordered by ``permute(array, axis)`` (their axis:
+    1 in the derivative stacks, else 0; the step counter as it is)."""
+    for name, a in vars(src).items():
+        getattr(dst, name)[...] = (a if name == "step" else
+                                   permute(a, axis=1 if name in ("trans", "rot") else 0))
+
+
 class Simulator:
     """Runs a :class:`Scene`.
 
@@ -226,19 +234,13 @@ class Simulator:
 
     def _refresh_view(self) -> None:
         """Write the slot-order state into the user's view, if one was handed out."""
-        if self._view is None:
-            return
-        for name, a in vars(self._state).items():
-            getattr(self._view, name)[...] = (a if name == "step" else self.order.to_user(
-                a, axis=1 if name in ("trans", "rot") else 0))
+        if self._view is not None:
+            _permuted_copy(self._state, self._view, self.order.to_user)
 
     def _take_view(self) -> None:
         """Write the user's view (which may have been changed) into the slot-order state."""
-        if self._view is None:
-            return
-        for name, a in vars(self._view).items():
-            getattr(self._state, name)[...] = (a if name == "step" else self.order.to_slots(
-                a, axis=1 if name in ("trans", "rot") else 0))
+        if self._view is not None:
+            _permuted_copy(self._view, self._state, self.order.to_slots)
 
     @property
     def time(self) -> float:

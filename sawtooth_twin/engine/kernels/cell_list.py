@@ -8,6 +8,28 @@ from .jit import kernel
 
 
 @kernel
+def cell_box(pos, size, period):
+    """The box of ``pos`` (n, 2) [m] (y spanning [0, period) when ``period`` > 0) and the cell
+    size [m]: ``size``, widened when sparse spheres span a large box, so that the cell count
+    stays O(n). Returns (xmin, xmax, ymin, ymax, cell size)."""
+    n = pos.shape[0]
+    xmin = np.inf
+    xmax = -np.inf
+    ymin = np.inf
+    ymax = -np.inf
+    for i in range(n):
+        xmin = min(xmin, pos[i, 0])
+        xmax = max(xmax, pos[i, 0])
+        ymin = min(ymin, pos[i, 1])
+        ymax = max(ymax, pos[i, 1])
+    if period > 0.0:
+        ymin = 0.0
+        ymax = period
+    return xmin, xmax, ymin, ymax, max(size, math.sqrt((xmax - xmin + size) * (ymax - ymin + size)
+                                                       / (4.0 * n)))
+
+
+@kernel
 def build_neighbours(pos, cutoff, period, start, pair_i, pair_j, track, since, spare_start,
                      spare_j, spare_since):
     """Write the pairs i < j closer than ``cutoff`` [m] into the flat list, row by row: pair
@@ -22,21 +44,8 @@ def build_neighbours(pos, cutoff, period, start, pair_i, pair_j, track, since, s
     rebuilding.
     """
     n = pos.shape[0]
-    xmin = np.inf
-    xmax = -np.inf
-    ymin = np.inf
-    ymax = -np.inf
-    for i in range(n):
-        xmin = min(xmin, pos[i, 0])
-        xmax = max(xmax, pos[i, 0])
-        ymin = min(ymin, pos[i, 1])
-        ymax = max(ymax, pos[i, 1])
     periodic = period > 0.0
-    if periodic:
-        ymin = 0.0
-        ymax = period
-    # Cells at least one cutoff wide; widened when sparse spheres span a large box.
-    size = max(cutoff, math.sqrt((xmax - xmin + cutoff) * (ymax - ymin + cutoff) / (4.0 * n)))
+    xmin, xmax, ymin, ymax, size = cell_box(pos, cutoff, period)
     ncx = int((xmax - xmin) / size) + 1
     if periodic:
         ncy = int(period / size)

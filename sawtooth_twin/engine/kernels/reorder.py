@@ -5,10 +5,9 @@ and the buffered events are renumbered to match. The rule (when) is ``engine/ord
 Slots are the kernel's sphere indices; ``ids[k]`` is the user's number of the sphere in slot k.
 A re-sort moves the sphere of old slot ``order[k]`` to slot k (``new_of[order[k]] = k``).
 """
-import math
-
 import numpy as np
 
+from .cell_list import cell_box
 from .jit import kernel
 
 
@@ -19,19 +18,7 @@ def cell_order(pos, size, period, order, new_of):
     ``period`` > 0. A counting sort, stable (spheres of one cell keep their relative order),
     O(n + cells). Writes order (n,) int64 (old slot of new slot k) and new_of (n,) int64."""
     n = pos.shape[0]
-    xmin = np.inf
-    xmax = -np.inf
-    ymin = np.inf
-    ymax = -np.inf
-    for i in range(n):
-        xmin = min(xmin, pos[i, 0])
-        xmax = max(xmax, pos[i, 0])
-        ymin = min(ymin, pos[i, 1])
-        ymax = max(ymax, pos[i, 1])
-    if period > 0.0:
-        ymin = 0.0
-        ymax = period
-    size = max(size, math.sqrt((xmax - xmin + size) * (ymax - ymin + size) / (4.0 * n)))
+    xmin, xmax, ymin, ymax, size = cell_box(pos, size, period)
     ncx = int((xmax - xmin) / size) + 1
     ncy = int((ymax - ymin) / size) + 1
     key = np.empty(n, np.int64)
