@@ -30,7 +30,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
@@ -288,7 +288,12 @@ def test_a_late_viewer_gets_each_rigs_frames_and_a_stamped_drift(rigs):
     tf: list[TFMessage] = []
     stamped = {rig: [] for rig in RIGS}
     plain = {rig: [] for rig in RIGS}
-    viewer.create_subscription(TFMessage, "/tf_static", tf.append, qos.TOPICS["tf_static"].qos)
+    # tf2's static listener QoS: transient local, and a history deep enough for every
+    # publisher's transform (with depth 1 the second rig's, arriving with the first, would
+    # replace it in the reader's history before it is taken)
+    static_listener = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    viewer.create_subscription(TFMessage, "/tf_static", tf.append, static_listener)
     for rig in RIGS:
         viewer.create_subscription(TwistStamped, f"/{rig}/drift_speed/stamped",
                                    stamped[rig].append, qos.STATUS)
