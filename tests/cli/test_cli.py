@@ -60,3 +60,15 @@ def test_contacts_tabulates_both_kinds_and_plots(tmp_path, capsys):
     bare.write_text("particles: {radius: 0.006, density: 7870, positions: [[0, 0]]}\n")
     assert main(["contacts", str(bare)]) == 2
     assert "no contacts block" in capsys.readouterr().err
+
+
+@pytest.mark.ros
+def test_node_passes_every_argument_to_ros():
+    """``sawtooth-twin node --ros-args ...`` reaches the node (argparse once took --ros-args
+    for an option of its own and refused it)."""
+    proc = subprocess.run([sys.executable, "-m", "sawtooth_twin.cli", "node", "--ros-args",
+                           "-r", "__ns:=/cli", "-p", "duration:=0.1", "-p",
+                           "real_time_factor:=0"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "[cli.sawtooth_twin]: duration 0.1 s reached" in proc.stderr
