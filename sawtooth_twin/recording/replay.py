@@ -249,10 +249,10 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
                          **({} if flush_frames is None else {"flush_frames": flush_frames}))
         if "scene_yaml" in meta:
             sink.scene(meta["scene_yaml"])
-        key_of = {topics.cloud: "cloud", topics.markers: "markers",
-                  topics.diagnostics: "diagnostics"}
-        key_of.update({t: key for key, e in SERIES.items()
-                       if (t := topics.scalars.get(e)) is not None})
+        key_of = {t: key for key, t in (("cloud", topics.cloud), ("markers", topics.markers),
+                                        ("diagnostics", topics.diagnostics),
+                                        *((k, topics.scalars.get(e)) for k, e in SERIES.items()))
+                  if t is not None}
         frames, t_first, t_last = 0, None, None  # [ns] the span (memory stays bounded)
         messages = recording.messages(_wanted(topics))
         try:

@@ -171,6 +171,8 @@ class TwinNode(Node):
                                                    lambda m, key=key: self._on_command(key, m),
                                                    t.qos)
                      for key, t in TOPICS.items() if t.inbound}
+        # fully qualified names, resolved once (the recorder needs one per message)
+        self.topic_names = {key: end.topic_name for key, end in {**self.pubs, **self.subs}.items()}
         self.srv_reset = self.create_service(SERVICES["reset"].type, SERVICES["reset"].name,
                                              self._on_reset)
         self.srv_pause = self.create_service(SERVICES["pause"].type, SERVICES["pause"].name,
@@ -204,7 +206,7 @@ class TwinNode(Node):
                 f"twin of {scene_path} ({n} spheres, {scene.integrator.method} dt = "
                 f"{scene.integrator.dt:g} s) at {self.twin.publish_rate:g} Hz, real-time "
                 f"factor {self.real_time_factor:g}, frame {self.frame_id}, clock on "
-                f"{self.pubs['clock'].topic_name}"
+                f"{self.topic_names['clock']}"
                 + (f", recording to {self.recorder.path}" if self.recorder else "")
                 + (f", streaming to rerun at {self.live.url}" if self.live else ""))
         except BaseException:  # e.g. a signal while starting: the recording stays readable
@@ -261,7 +263,7 @@ class TwinNode(Node):
         """Message ``msg`` of topic ``key`` (TOPICS), published or received at ``stamp_ns``,
         to the recording and the live stream, if there are."""
         if self.recorder is not None and not self.recorder.closed:
-            topic = (self.pubs.get(key) or self.subs[key]).topic_name
+            topic = self.topic_names[key]
             if isinstance(msg, bytes):
                 self.recorder.write_serialized(topic, msg, log_time_ns=stamp_ns)
             else:
@@ -349,7 +351,7 @@ class TwinNode(Node):
         self._publish("diagnostics", msg, ns)
 
     def _routine_diagnostics(self) -> None:
-        clock_topic = self.pubs["clock"].topic_name
+        clock_topic = self.topic_names["clock"]
         clocks = self.count_publishers(clock_topic)
         rtf = self.measured_rtf
         if self.twin.unstable is not None:
