@@ -126,6 +126,27 @@ def test_restitution_given_is_what_the_engine_collides_with(kind, e, v, method):
     assert other < measured - 0.02
 
 
+def test_a_wall_contact_ends_when_a_set_state_takes_the_sphere_off_every_wall():
+    # The kernel settles a sphere's wall contact at its last listed wall item, so a sphere with
+    # none (moved off the walls by set_state while in contact) is ended at the rebuild instead.
+    v, width, gap = 0.2, 0.05, 1e-4
+    scene = Scene.from_dict(scene_dict(
+        particles={"positions": [[width / 2 - R - gap, 0.05]], "velocities": [[v, 0.0]]},
+        contacts={"wall": {"k_n": TABLE_I["k_nw"], "gamma_n": TABLE_I["gamma_nw"]}},
+        channel={"shape": "straight", "width": width, "length": 0.1}))
+    sim = Simulator(scene)
+    sim.run(gap / v + 0.3 * undamped_hertz_duration(v, k_n=TABLE_I["k_nw"], m_eff=MASS, d=D))
+    state = sim.state.copy()
+    began = int(state.wall_since[0])
+    assert began >= 0 and len(sim.wall_events) == 0  # in contact
+    state.trans[0, 0] = [0.0, 0.05]  # on the axis, 2 R + 0.026 m from both walls
+    taken_off = sim.step_count
+    sim.set_state(state)
+    sim.run(1e-3)
+    (event,) = sim.wall_events
+    assert event[:3].tolist() == [0, began, taken_off]
+
+
 # ----------------------------------------------------------------------------- wall faces
 
 STANDARD = load_yaml((ROOT / "config" / "scenes" / "standard.yaml").read_text(),
