@@ -17,3 +17,22 @@ os.environ.setdefault("RERUN_TELEMETRY_ENABLED", "false")
 def rng() -> np.random.Generator:
     """A seeded generator: every test that draws numbers draws the same ones."""
     return np.random.default_rng(20261213)
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """Start test_plan.py's fresh kernel compiles (tests/engine/plan_asm.py) in a child process
+    now, if its comparisons are to run: they take minutes of one core, which the tests before
+    them leave free (most of them wait on one process)."""
+    if session.config.option.collectonly:
+        return
+    if any(item.path.name == "test_plan.py"
+           and item.originalname == "test_absent_block_is_absent_code" for item in session.items):
+        from tests.engine.test_plan import PlanAsm
+
+        session.config.plan_asm = PlanAsm()
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    child = getattr(config, "plan_asm", None)
+    if child is not None:
+        child.stop()
