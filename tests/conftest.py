@@ -20,11 +20,16 @@ def rng() -> np.random.Generator:
 
 
 def pytest_collection_finish(session: pytest.Session) -> None:
-    """Start test_plan.py's fresh kernel compiles (tests/engine/plan_asm.py) in a child process
-    now, if its comparisons are to run: they take minutes of one core, which the tests before
-    them leave free (most of them wait on one process)."""
+    """Start the kernel compiles that can run beside the tests, on the core they leave free
+    (most tests wait on one process): test_plan.py's fresh compiles (tests/engine/plan_asm.py),
+    if its comparisons are to run, and with a cold numba cache the cached kernels the collected
+    tests will need (tests/kernel_prefetch.py)."""
     if session.config.option.collectonly:
         return
+    from tests import kernel_prefetch
+
+    session.config.kernel_prefetch = kernel_prefetch.start(list(dict.fromkeys(
+        item.path.relative_to(session.config.rootpath).as_posix() for item in session.items)))
     if any(item.path.name == "test_plan.py"
            and item.originalname == "test_absent_block_is_absent_code" for item in session.items):
         from tests.engine.test_plan import PlanAsm
@@ -36,3 +41,7 @@ def pytest_unconfigure(config: pytest.Config) -> None:
     child = getattr(config, "plan_asm", None)
     if child is not None:
         child.stop()
+    prefetch = getattr(config, "kernel_prefetch", None)
+    if prefetch is not None:
+        prefetch.kill()
+        prefetch.wait()
