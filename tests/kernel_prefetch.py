@@ -82,8 +82,8 @@ def full_fields(fields: dict) -> dict:
 
 
 def scene_for(fields: dict):
-    """A small scene whose plan has exactly the blocks of ``fields``: steel spheres (two if
-    they touch each other), in a straight periodic corridor if it has walls."""
+    """A small scene whose plan has exactly the blocks of ``fields``: steel spheres (two when
+    the plan has sphere-sphere contacts), in a straight periodic corridor if it has walls."""
     from sawtooth_twin import Scene
     from tests.support import TABLE_I, scene_dict
 
