@@ -351,26 +351,34 @@ class TwinNode(Node):
         self._publish("diagnostics", msg, ns)
 
     def _routine_diagnostics(self) -> None:
-        clock_topic = self.topic_names["clock"]
-        clocks = self.count_publishers(clock_topic)
-        rtf = self.measured_rtf
+        """The node's status: ERROR while unstable, OK "paused", else every warning that holds
+        (several clocks, behind real time, the rerun stream stopped or not taken), joined
+        into one WARN so that none hides another, or OK "running"."""
         if self.twin.unstable is not None:
             self._publish_diagnostics("ERROR", f"simulation unstable: {self.twin.unstable}")
-        elif self.paused:
+            return
+        if self.paused:
             self._publish_diagnostics("OK", "paused")
-        elif clocks > 1:
-            self._publish_diagnostics("WARN", f"{clocks} publishers on "
-                                              f"{clock_topic}: sim-time nodes see "
-                                              "several clocks; remap /clock per rig "
-                                              "(-r /clock:=clock)")
-        elif self.real_time_factor > 0 and rtf is not None and rtf < 0.9 * self.real_time_factor:
-            self._publish_diagnostics("WARN", f"running at {rtf:.2f} x real time, below the "
-                                              f"{self.real_time_factor:g} asked")
-        elif self.live is not None and (c := self.live.counts()).error is not None:
-            self._publish_diagnostics("WARN", f"rerun stream stopped: {c.error}")
-        elif self.live is not None and not c.connected:
-            self._publish_diagnostics("WARN", f"rerun viewer at {self.live.url} not taking "
-                                              f"frames ({c.frames_dropped} dropped so far)")
+            return
+        warnings = []
+        clock_topic = self.topic_names["clock"]
+        clocks = self.count_publishers(clock_topic)
+        if clocks > 1:
+            warnings.append(f"{clocks} publishers on {clock_topic}: sim-time nodes see several "
+                            "clocks; remap /clock per rig (-r /clock:=clock)")
+        rtf = self.measured_rtf
+        if self.real_time_factor > 0 and rtf is not None and rtf < 0.9 * self.real_time_factor:
+            warnings.append(f"running at {rtf:.2f} x real time, below the "
+                            f"{self.real_time_factor:g} asked")
+        if self.live is not None:
+            c = self.live.counts()
+            if c.error is not None:
+                warnings.append(f"rerun stream stopped: {c.error}")
+            elif not c.connected:
+                warnings.append(f"rerun viewer at {self.live.url} not taking frames "
+                                f"({c.frames_dropped} dropped so far)")
+        if warnings:
+            self._publish_diagnostics("WARN", "; ".join(warnings))
         else:
             self._publish_diagnostics("OK", "running")
 

@@ -22,7 +22,7 @@ import msg_adapters as ma
 from sawtooth_twin.recording.reader import Recording
 from sawtooth_twin.recording.replay import replay
 from sawtooth_twin.ros.interface import TOPICS
-from sawtooth_twin.viz.server import serve
+from sawtooth_twin.viz.server import free_port, serve
 from tests.support import ROOT, read_rrd
 
 pytestmark = pytest.mark.ros
@@ -119,3 +119,21 @@ def test_a_viewer_gone_mid_run_leaves_the_twin_running_and_counts_the_drops(tmp_
     assert len(clouds) == 240 and clouds[-1] == 8_000_000_000
     assert np.all(np.diff(clouds) > 0)
     assert "rerun stream to" in out
+
+
+def test_warnings_that_hold_together_are_reported_together(tmp_path):
+    # Asked for far more than it can run, with no viewer at the URL: one status names both (a
+    # twin falling behind real time on a loaded machine once hid the lost viewer).
+    mcap = tmp_path / "run.mcap"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "sawtooth_twin.ros.node", "--ros-args", "-r", "__ns:=/both",
+         "-p", f"rerun:=rerun+http://127.0.0.1:{free_port()}/proxy", "-p", f"record:={mcap}",
+         "-p", "duration:=12", "-p", "real_time_factor:=100"],
+        cwd=ROOT, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        text=True)
+    finished(p)
+    found = [s for _, s in statuses(mcap) if s.name == "/both/sawtooth_twin"]
+    both = [s for s in found
+            if "x real time, below the 100 asked" in s.message and "not taking frames" in s.message]
+    assert both, [(s.level, s.message) for s in found]
+    assert all(s.level == "WARN" for s in both)

@@ -407,6 +407,10 @@ def test_sigterm_and_sigint_end_the_rigs_cleanly(rigs):
     every log line delivered to /rosout, the last one included."""
     running(rigs)
     lab = rigs.lab
+    # past the commander's step at 1.5 s of rig1's clock, which its recording must hold (run
+    # alone, or after quick tests, the rigs are younger than that)
+    wait_for(lambda: rigs.followers["rig1"].get_clock().now().nanoseconds > 2.5e9,
+             "rig1's clock past 2.5 s")
     for name, sig in (("rig1", signal.SIGTERM), ("rig2", signal.SIGINT),
                       ("commander", signal.SIGTERM)):
         rigs.programs[name].send_signal(sig)
