@@ -28,8 +28,8 @@ def pytest_collection_finish(session: pytest.Session) -> None:
         return
     from tests import kernel_prefetch
 
-    session.config.kernel_prefetch = kernel_prefetch.start(list(dict.fromkeys(
-        item.path.relative_to(session.config.rootpath).as_posix() for item in session.items)))
+    session.config.kernel_prefetch = kernel_prefetch.start(
+        [item.path.relative_to(session.config.rootpath).as_posix() for item in session.items])
     if any(item.path.name == "test_plan.py"
            and item.originalname == "test_absent_block_is_absent_code" for item in session.items):
         from tests.engine.test_plan import PlanAsm

@@ -130,8 +130,11 @@ def main(argv: list[str]) -> None:
 
 
 def plans_for(modules: list[str]) -> list[dict]:
-    """PLANS entries some of ``modules`` (collection order) use, in the order they first do."""
-    first = {m: i for i, m in reversed(list(enumerate(modules)))}
+    """PLANS entries some of ``modules`` (the collected tests' modules in collection order, one
+    per test) use, in the order they first do."""
+    first: dict[str, int] = {}
+    for i, m in enumerate(modules):
+        first.setdefault(m, i)
     used = [(min(first[m] for m in ms if m in first), fields)
             for ms, fields in PLANS if any(m in first for m in ms)]
     return [fields for _, fields in sorted(used, key=lambda u: u[0])]

@@ -127,8 +127,8 @@ def test_restitution_given_is_what_the_engine_collides_with(kind, e, v, method):
 
 
 def test_a_wall_contact_ends_when_a_set_state_takes_the_sphere_off_every_wall():
-    # The kernel settles a sphere's wall contact at its last listed wall item, so a sphere with
-    # none (moved off the walls by set_state while in contact) is ended at the rebuild instead.
+    # A sphere in wall contact that set_state moves off every wall (it has no listed wall item
+    # after the rebuild) ends its contact in the log at that step, not never.
     v, width, gap = 0.2, 0.05, 1e-4
     scene = Scene.from_dict(scene_dict(
         particles={"positions": [[width / 2 - R - gap, 0.05]], "velocities": [[v, 0.0]]},

@@ -28,11 +28,12 @@ from tests.support import ROOT, read_rrd
 pytestmark = pytest.mark.ros
 
 
-def twin(ns: str, url: str, mcap, duration: float) -> subprocess.Popen:
+def twin(ns: str, url: str, mcap, duration: float, *,
+         real_time_factor: float = 1.0) -> subprocess.Popen:
     return subprocess.Popen(
         [sys.executable, "-m", "sawtooth_twin.ros.node", "--ros-args", "-r", f"__ns:={ns}",
          "-p", f"rerun:={url}", "-p", f"record:={mcap}", "-p", f"duration:={duration:g}",
-         "-p", "real_time_factor:=1", "-p", "rerun_velocities:=true"],
+         "-p", f"real_time_factor:={real_time_factor:g}", "-p", "rerun_velocities:=true"],
         cwd=ROOT, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
         text=True)
 
@@ -125,13 +126,8 @@ def test_warnings_that_hold_together_are_reported_together(tmp_path):
     # Asked for far more than it can run, with no viewer at the URL: one status names both (a
     # twin falling behind real time on a loaded machine once hid the lost viewer).
     mcap = tmp_path / "run.mcap"
-    p = subprocess.Popen(
-        [sys.executable, "-m", "sawtooth_twin.ros.node", "--ros-args", "-r", "__ns:=/both",
-         "-p", f"rerun:=rerun+http://127.0.0.1:{free_port()}/proxy", "-p", f"record:={mcap}",
-         "-p", "duration:=12", "-p", "real_time_factor:=100"],
-        cwd=ROOT, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-        text=True)
-    finished(p)
+    finished(twin("/both", f"rerun+http://127.0.0.1:{free_port()}/proxy", mcap, 12.0,
+                  real_time_factor=100))
     found = [s for _, s in statuses(mcap) if s.name == "/both/sawtooth_twin"]
     both = [s for s in found
             if "x real time, below the 100 asked" in s.message and "not taking frames" in s.message]
