@@ -17,7 +17,7 @@ from rclpy.task import Future
 from ..errors import SceneError
 from ..resources import find_profile
 from .interface import DRIVE_TOPICS, TOPICS
-from .main import run
+from .main import destroyed_on_error, run
 from .profiles import load_profile
 
 CHECK_PERIOD = 0.005  # [s on the node's clock] between looks at the schedule
@@ -29,22 +29,23 @@ class ShakerCommander(Node):
 
     def __init__(self, node_name: str = "shaker_commander", **kwargs) -> None:
         super().__init__(node_name, **kwargs)
-        self.declare_parameter("profile", "step", ParameterDescriptor(
-            description="drive profile file, or the name of one in config/commands",
-            read_only=True))
-        self.declare_parameter("exit_when_done", False, ParameterDescriptor(
-            description="leave once the last command is published", read_only=True))
-        path = find_profile(self.get_parameter("profile").value)
-        self.commands = load_profile(path)
-        self.exit_when_done = self.get_parameter("exit_when_done").value
-        self.sent = 0
-        self.finished = Future()
-        self.pubs = {name: self.create_publisher(TOPICS[name].type, TOPICS[name].name,
-                                                 TOPICS[name].qos)
-                     for name in DRIVE_TOPICS}
-        self._timer = self.create_timer(CHECK_PERIOD, self._tick)
-        self.get_logger().info(f"profile {path}: {len(self.commands)} commands up to "
-                               f"t = {self.commands[-1].time:g} s")
+        with destroyed_on_error(self):
+            self.declare_parameter("profile", "step", ParameterDescriptor(
+                description="drive profile file, or the name of one in config/commands",
+                read_only=True))
+            self.declare_parameter("exit_when_done", False, ParameterDescriptor(
+                description="leave once the last command is published", read_only=True))
+            path = find_profile(self.get_parameter("profile").value)
+            self.commands = load_profile(path)
+            self.exit_when_done = self.get_parameter("exit_when_done").value
+            self.sent = 0
+            self.finished = Future()
+            self.pubs = {name: self.create_publisher(TOPICS[name].type, TOPICS[name].name,
+                                                     TOPICS[name].qos)
+                         for name in DRIVE_TOPICS}
+            self._timer = self.create_timer(CHECK_PERIOD, self._tick)
+            self.get_logger().info(f"profile {path}: {len(self.commands)} commands up to "
+                                   f"t = {self.commands[-1].time:g} s")
 
     def _tick(self) -> None:
         if any(p.get_subscription_count() == 0 for p in self.pubs.values()):

@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import signal
 import sys
-from typing import Callable
+from contextlib import contextmanager
+from typing import Callable, Iterator
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -43,6 +44,19 @@ class StopRequest:
         self.signal = signal.Signals(signum)
         if self.interrupt:
             raise KeyboardInterrupt
+
+
+@contextmanager
+def destroyed_on_error(node: rclpy.node.Node) -> Iterator[None]:
+    """Wrap the part of a node's constructor after ``super().__init__()``: if it raises (a
+    refused parameter, a signal while starting), the node is destroyed before the error leaves
+    the constructor. :func:`run` never gets such a node to destroy, and left to the garbage
+    collector it would be torn down after rclpy shut down, out of the usual order."""
+    try:
+        yield
+    except BaseException:
+        node.destroy_node()
+        raise
 
 
 def run(program: str, make_node: Callable[[], rclpy.node.Node], *,

@@ -49,7 +49,7 @@ from ..resources import find_scene
 from ..viz.url import checked_url
 from .commands import COMMAND_RANGES, RATE_RANGE, WINDOW_RANGE, CommandRejected, checked_value
 from .interface import DRIVE_TOPICS, FIXED_FRAME_ID, FRAME_ID, SERVICES, TOPICS
-from .main import run
+from .main import destroyed_on_error, run
 from .recorder import McapRecorder
 from .twin import Frame, Twin, with_drive
 
@@ -140,51 +140,51 @@ class TwinNode(Node):
 
     def __init__(self, node_name: str = "sawtooth_twin", **kwargs) -> None:
         super().__init__(node_name, **kwargs)
-        values = {name: self._declare(name, p) for name, p in PARAMETERS.items()}
-        scene_path = find_scene(values["scene"])
-        self._scene_text = scene_path.read_text()
-        scene = with_drive(Scene.from_yaml_text(self._scene_text, source=str(scene_path)),
-                           values["amplitude"], values["frequency"])
-        self.twin = Twin(scene, publish_rate=values["publish_rate"],
-                         drift_window=values["drift_window"])
-        self.real_time_factor = values["real_time_factor"]
-        self.duration = values["duration"]
-        self.frame_id = values["frame_id"]
-        if values["fixed_frame_id"] == self.frame_id:
-            raise ParameterRefused(f"parameters fixed_frame_id and frame_id are both "
-                                   f"{self.frame_id!r}: allowed two different frames")
-        self.fixed_frame_id = values["fixed_frame_id"]
-        self.finished = Future()
-        self.paused = False
-        self.rejections = 0
-        self._last_problem = ""
-        self._refused_now: dict[str, str] = {}  # parameter -> reason, in the set call under way
-        self._showing_drive = False  # True while the node itself updates amplitude/frequency
-        self._radius = scene.particles.radius
-        n = scene.particles.count
-        self._ids = list(range(n))
-        self._tracers = self.twin.sim.tracers.copy()
+        self.recorder = self.live = None  # what destroy_node closes
+        with destroyed_on_error(self):  # e.g. a refused parameter, a signal while starting
+            values = {name: self._declare(name, p) for name, p in PARAMETERS.items()}
+            scene_path = find_scene(values["scene"])
+            self._scene_text = scene_path.read_text()
+            scene = with_drive(Scene.from_yaml_text(self._scene_text, source=str(scene_path)),
+                               values["amplitude"], values["frequency"])
+            self.twin = Twin(scene, publish_rate=values["publish_rate"],
+                             drift_window=values["drift_window"])
+            self.real_time_factor = values["real_time_factor"]
+            self.duration = values["duration"]
+            self.frame_id = values["frame_id"]
+            if values["fixed_frame_id"] == self.frame_id:
+                raise ParameterRefused(f"parameters fixed_frame_id and frame_id are both "
+                                       f"{self.frame_id!r}: allowed two different frames")
+            self.fixed_frame_id = values["fixed_frame_id"]
+            self.finished = Future()
+            self.paused = False
+            self.rejections = 0
+            self._last_problem = ""
+            self._refused_now: dict[str, str] = {}  # parameter -> reason, in the set call under way
+            self._showing_drive = False  # True while the node itself updates amplitude/frequency
+            self._radius = scene.particles.radius
+            n = scene.particles.count
+            self._ids = list(range(n))
+            self._tracers = self.twin.sim.tracers.copy()
 
-        self.pubs = {key: self.create_publisher(t.type, t.name, t.qos)
-                     for key, t in TOPICS.items() if not t.inbound}
-        self.subs = {key: self.create_subscription(t.type, t.name,
-                                                   lambda m, key=key: self._on_command(key, m),
-                                                   t.qos)
-                     for key, t in TOPICS.items() if t.inbound}
-        # fully qualified names, resolved once (the recorder needs one per message)
-        self.topic_names = {key: end.topic_name for key, end in {**self.pubs, **self.subs}.items()}
-        self.srv_reset = self.create_service(SERVICES["reset"].type, SERVICES["reset"].name,
-                                             self._on_reset)
-        self.srv_pause = self.create_service(SERVICES["pause"].type, SERVICES["pause"].name,
-                                             self._on_pause)
-        self.add_pre_set_parameters_callback(self._before_parameters)
-        self.add_on_set_parameters_callback(self._on_parameters)
+            self.pubs = {key: self.create_publisher(t.type, t.name, t.qos)
+                         for key, t in TOPICS.items() if not t.inbound}
+            self.subs = {key: self.create_subscription(t.type, t.name,
+                                                       lambda m, key=key: self._on_command(key, m),
+                                                       t.qos)
+                         for key, t in TOPICS.items() if t.inbound}
+            # fully qualified names, resolved once (the recorder needs one per message)
+            self.topic_names = {key: end.topic_name
+                                for key, end in {**self.pubs, **self.subs}.items()}
+            self.srv_reset = self.create_service(SERVICES["reset"].type, SERVICES["reset"].name,
+                                                 self._on_reset)
+            self.srv_pause = self.create_service(SERVICES["pause"].type, SERVICES["pause"].name,
+                                                 self._on_pause)
+            self.add_pre_set_parameters_callback(self._before_parameters)
+            self.add_on_set_parameters_callback(self._on_parameters)
 
-        self.live = self._open_live(values["rerun"], values["rerun_velocities"])
-        self.recorder = None
-        try:
-            self.recorder = self._open_recording(values["record"], values["overwrite"],
-                                                 scene_path)
+            self.live = self._open_live(values["rerun"], values["rerun_velocities"])
+            self.recorder = self._open_recording(values["record"], values["overwrite"], scene_path)
             self._publish("tf_static", ma.static_transform(
                 self.fixed_frame_id, self.frame_id, stamp_ns=self.twin.time_ns), self.twin.time_ns)
             self._publish_markers()
@@ -209,10 +209,6 @@ class TwinNode(Node):
                 f"{self.topic_names['clock']}"
                 + (f", recording to {self.recorder.path}" if self.recorder else "")
                 + (f", streaming to rerun at {self.live.url}" if self.live else ""))
-        except BaseException:  # e.g. a signal while starting: the recording stays readable
-            self.close_recording()
-            self.close_live()
-            raise
 
     def _declare(self, name: str, p: Param) -> object:
         """Declare one parameter and return its checked start value (ParameterRefused).

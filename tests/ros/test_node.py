@@ -17,6 +17,7 @@ from geometry_msgs.msg import PoseArray
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rclpy.context import Context
+from rclpy.exceptions import InvalidHandle
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -27,9 +28,11 @@ from std_srvs.srv import SetBool, Trigger
 from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
+from sawtooth_twin.errors import SceneError
 from sawtooth_twin.recording.verify import reproduce
 from sawtooth_twin.ros import interface as qos
-from sawtooth_twin.ros.node import TwinNode
+from sawtooth_twin.ros.commander import ShakerCommander
+from sawtooth_twin.ros.node import ParameterRefused, TwinNode
 from tests.support import ROOT
 
 pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
@@ -295,6 +298,39 @@ def test_a_bad_parameter_at_start_is_one_line_and_exit_2():
         assert out.splitlines() == [out.strip()], out
         assert out.startswith("twin_node: ParameterRefused: ") and named in out, out
 
+
+
+def _constructed(exc: BaseException, cls: type):
+    """The instance of ``cls`` whose constructor raised ``exc`` (from the traceback's frames)."""
+    tb = exc.__traceback__
+    while tb is not None:
+        obj = tb.tb_frame.f_locals.get("self")
+        if isinstance(obj, cls):
+            return obj
+        tb = tb.tb_next
+    raise AssertionError(f"no {cls.__name__} in the traceback")
+
+
+@pytest.mark.parametrize("cls, overrides, refused", [
+    (TwinNode, [("frame_id", "/world")], ParameterRefused),  # while declaring the parameters
+    (TwinNode, [("fixed_frame_id", "channel")], ParameterRefused),  # once the scene is built
+    (TwinNode, [("record", "{existing}")], FileExistsError),  # with publishers and services
+    (ShakerCommander, [("profile", "no_such_profile")], SceneError),
+])
+def test_a_node_refused_at_start_is_destroyed_before_the_error_leaves_it(
+        context, tmp_path, cls, overrides, refused):
+    """main() never gets a node whose constructor raised, so the node tears itself down: left
+    to the garbage collector, it would be destroyed after rclpy shut down, out of order (one
+    suspect of a twin_node that hung at exit after its one-line refusal, seen once)."""
+    existing = tmp_path / "keep.mcap"
+    existing.write_bytes(b"precious")
+    params = [Parameter(k, value=v.format(existing=existing)) for k, v in overrides]
+    with pytest.raises(refused) as info:
+        cls(namespace="/refused", context=context, parameter_overrides=params)
+    node = _constructed(info.value, cls)
+    with pytest.raises(InvalidHandle):  # rclpy's error for a node that was destroyed
+        node.get_name()
+    assert existing.read_bytes() == b"precious"
 
 def test_existing_recording_is_not_overwritten(tmp_path):
     mcap = tmp_path / "keep.mcap"
