@@ -141,7 +141,8 @@ class Scene:
 # memory, set-up work of at most a few seconds. Each range is decades wider than any scene in
 # config/, the reports and the tests. The channel shapes bound what depends on several keys
 # (the cell in sphere areas, the corridor in radii); _validate the rest (sphere count, drive vs
-# dt). A channel shape adds the bounds of its own lengths.
+# dt). A channel shape adds the bounds of its own lengths. The parser gives a range only to
+# keys without one here.
 # about 2 kB of engine arrays per sphere: 0.2 GB; 7 ns per sphere and step: 1/70 of real time
 MAX_SPHERES = 100_000
 MAX_CELLS = 1_000      # 4 wall segments per cell; the largest benchmarked corridor has 800
@@ -221,12 +222,12 @@ def _parse_scene(data: Mapping[str, Any]) -> Scene:
         raise SceneError("particles: give either initial_speed or explicit velocities/spins, "
                          "not both")
     particles = Particles(
-        radius=READ.number(p, "radius", "particles", lo=0.0, lo_open=True),
-        density=READ.number(p, "density", "particles", lo=0.0, lo_open=True),
+        radius=READ.number(p, "radius", "particles"),
+        density=READ.number(p, "density", "particles"),
         fill=READ.number(p, "fill", "particles", lo=0.0, hi=1.0, lo_open=True, required=False),
         count=READ.integer(p, "count", "particles", lo=1),
         tracer_fraction=READ.number(p, "tracer_fraction", "particles", lo=0.0, hi=1.0, default=0.0),
-        initial_speed=READ.number(p, "initial_speed", "particles", lo=0.0, default=0.0),
+        initial_speed=READ.number(p, "initial_speed", "particles", default=0.0),
         positions=positions,
         velocities=_array(p, "velocities", "particles"),
         spins=_array(p, "spins", "particles"),
@@ -239,15 +240,15 @@ def _parse_scene(data: Mapping[str, Any]) -> Scene:
     base = None
     if "base" in data:
         b = check_keys(data["base"], "base", ("mu_s", "mu_d", "gravity"))
-        base = Base(mu_s=READ.number(b, "mu_s", "base", lo=0.0),
-                    mu_d=READ.number(b, "mu_d", "base", lo=0.0),
-                    gravity=READ.number(b, "gravity", "base", lo=0.0, lo_open=True, default=9.81))
+        base = Base(mu_s=READ.number(b, "mu_s", "base"),
+                    mu_d=READ.number(b, "mu_d", "base"),
+                    gravity=READ.number(b, "gravity", "base", default=9.81))
 
     drive = None
     if "drive" in data:
         d = check_keys(data["drive"], "drive", ("amplitude", "frequency"))
-        drive = Drive(amplitude=READ.number(d, "amplitude", "drive", lo=0.0),
-                      frequency=READ.number(d, "frequency", "drive", lo=0.0))
+        drive = Drive(amplitude=READ.number(d, "amplitude", "drive"),
+                      frequency=READ.number(d, "frequency", "drive"))
 
     channel = None
     if "channel" in data:
@@ -258,8 +259,7 @@ def _parse_scene(data: Mapping[str, Any]) -> Scene:
     if not isinstance(method, str) or method not in INTEGRATORS:
         raise SceneError(f"integrator.method = {method!r}; allowed: {', '.join(INTEGRATORS)}")
     integrator = Integrator(method=method,
-                            dt=READ.number(integ, "dt", "integrator", lo=0.0, hi=1e-2, lo_open=True,
-                                       default=1e-5))
+                            dt=READ.number(integ, "dt", "integrator", default=1e-5))
 
     return _validate(Scene(seed=seed, particles=particles, integrator=integrator,
                            particle_contacts=laws.get("particle"), wall_contacts=laws.get("wall"),
@@ -285,10 +285,10 @@ def _contact_law(block: Any, where: str) -> ContactLaw:
     """{k_n, gamma_n} or {k_n, restitution, at_speed}; gamma_n of the latter is solved in
     :func:`_validate` (it needs the particles)."""
     c = check_keys(block, where, ("k_n", "gamma_n", "restitution", "at_speed"))
-    k_n = READ.number(c, "k_n", where, lo=0.0, lo_open=True)
+    k_n = READ.number(c, "k_n", where)
     by_e = [k for k in ("restitution", "at_speed") if k in c]
     if not by_e:
-        return ContactLaw(k_n=k_n, gamma_n=READ.number(c, "gamma_n", where, lo=0.0, default=0.0))
+        return ContactLaw(k_n=k_n, gamma_n=READ.number(c, "gamma_n", where, default=0.0))
     if "gamma_n" in c:
         raise SceneError(f"{where}: give either gamma_n [1/s] or restitution with at_speed "
                          f"[m/s], not both (got gamma_n and {' and '.join(by_e)})")
@@ -299,7 +299,7 @@ def _contact_law(block: Any, where: str) -> ContactLaw:
                          "the speed)")
     return ContactLaw(k_n=k_n, gamma_n=math.nan,
                       restitution=READ.number(c, "restitution", where),  # range: in _solved
-                      at_speed=READ.number(c, "at_speed", where, lo=0.0, lo_open=True))
+                      at_speed=READ.number(c, "at_speed", where))
 
 
 def _solved(law: ContactLaw | None, where: str, m_eff: float, d: float) -> ContactLaw | None:

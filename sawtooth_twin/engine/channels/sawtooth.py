@@ -57,8 +57,8 @@ class SawtoothChannel(Channel):
                                default=72.0)
         return cls(
             cells=read.integer(block, "cells", "channel", lo=1, default=10),
-            passage_width=read.number(block, "passage_width", "channel", lo=0.0, lo_open=True),
-            depth=read.number(block, "depth", "channel", lo=0.0, lo_open=True),
+            passage_width=read.number(block, "passage_width", "channel"),
+            depth=read.number(block, "depth", "channel"),
             alpha=math.radians(read.number(block, "alpha_deg", "channel", lo=0.0, hi=beta_deg,
                                            default=0.0)),
             beta=math.radians(beta_deg),

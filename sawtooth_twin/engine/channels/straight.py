@@ -38,8 +38,8 @@ class StraightChannel(Channel):
     def from_block(cls, block: Mapping[str, Any], read: Reader) -> StraightChannel:
         """The channel of a ``channel: {shape: straight, ...}`` block."""
         return cls(cells=read.integer(block, "cells", "channel", lo=1, default=1),
-                   width=read.number(block, "width", "channel", lo=0.0, lo_open=True),
-                   length=read.number(block, "length", "channel", lo=0.0, lo_open=True))
+                   width=read.number(block, "width", "channel"),
+                   length=read.number(block, "length", "channel"))
 
     @property
     def cell_length(self) -> float:
