@@ -41,14 +41,20 @@ def range_text(lo: float | None, hi: float | None, lo_open: bool, unit: str = ""
     return f"{text} {unit}" if unit else text
 
 
-def check_keys(block: Any, where: str, allowed: tuple[str, ...]) -> Mapping[str, Any]:
-    """``block`` if it is a mapping of allowed keys; SceneError naming ``where`` otherwise."""
+def check_keys(block: Any, where: str, allowed: tuple[str, ...], *,
+               required: tuple[str, ...] = (), error: type[SceneError] = SceneError
+               ) -> Mapping[str, Any]:
+    """``block`` if it is a mapping of allowed keys holding the ``required`` ones; ``error``
+    (a SceneError) naming ``where`` otherwise."""
     if not isinstance(block, Mapping):
-        raise SceneError(f"{where}: expected a mapping with keys {', '.join(allowed)}, "
-                         f"got {type(block).__name__}")
+        raise error(f"{where}: expected a mapping with keys {', '.join(allowed)}, "
+                    f"got {type(block).__name__}")
     unknown = [k for k in block if k not in allowed]
     if unknown:
-        raise SceneError(f"{where}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
+        raise error(f"{where}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
+    missing = [k for k in required if k not in block]
+    if missing:
+        raise error(f"{where}: missing {', '.join(missing)}")
     return block
 
 

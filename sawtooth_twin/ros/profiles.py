@@ -30,6 +30,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..engine.bounds import check_keys
 from ..errors import SceneError
 from ..resources import load_yaml
 from .commands import COMMAND_RANGES, CommandRejected, checked_value
@@ -49,16 +50,7 @@ class Command:
 
 def _keys(block: object, where: str, required: tuple[str, ...], optional: tuple[str, ...] = ()
           ) -> dict:
-    if not isinstance(block, dict):
-        raise ProfileError(f"{where} must be a mapping, got {block!r}")
-    unknown = sorted(set(block) - set(required) - set(optional))
-    if unknown:
-        raise ProfileError(f"{where}: unknown key(s) {', '.join(map(str, unknown))}; allowed: "
-                           f"{', '.join(required + optional)}")
-    missing = [k for k in required if k not in block]
-    if missing:
-        raise ProfileError(f"{where}: missing {', '.join(missing)}")
-    return block
+    return check_keys(block, where, required + optional, required=required, error=ProfileError)
 
 
 def _value(block: dict, key: str, where: str) -> float:

@@ -22,7 +22,7 @@ def test_shipped_profiles():
 @pytest.mark.parametrize("data,words", [
     ({"type": "ramp"}, "allowed: constant, step, sweep"),
     ({"type": "constant", "amplitude": 0.01}, "missing frequency"),
-    ({"type": "constant", "amplitude": 0.01, "frequency": 5, "phase": 0}, "unknown key(s) phase"),
+    ({"type": "constant", "amplitude": 0.01, "frequency": 5, "phase": 0}, "unknown key 'phase'; allowed keys: type, amplitude, frequency"),
     ({"type": "constant", "amplitude": float("nan"), "frequency": 5}, "amplitude"),
     ({"type": "constant", "amplitude": 0.2, "frequency": 5}, "[0, 0.1]"),
     ({"type": "step", "steps": []}, "non-empty list"),
