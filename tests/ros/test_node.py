@@ -132,6 +132,19 @@ def test_poses_at_the_rate_markers_latched_and_recorded_as_published(graph):
         reader = make_reader(fh, decoder_factories=[DecoderFactory()])
         recorded = {ma.nanoseconds(m.header.stamp): m for _, ch, _, m in
                     reader.iter_decoded_messages(topics=[f"{twin.get_namespace()}/particles"])}
+        # the topics the interface table calls framed carry the node's frame_id (a
+        # MarkerArray in each marker's header), the others are not framed by it
+        frames = {}
+        for _, ch, _, m in reader.iter_decoded_messages():
+            headers = [k.header for k in m.markers] if hasattr(m, "markers") else \
+                [m.header] if hasattr(m, "header") else []
+            frames.setdefault(ch.topic, set()).update(h.frame_id for h in headers)
+    for t in qos.TOPICS.values():
+        name = t.under(twin.get_namespace())
+        if t.framed:
+            assert frames[name] == {twin.frame_id}, name
+        elif name in frames:
+            assert twin.frame_id not in frames[name], name
     for msg in probe.poses:  # the same message went to the graph and to the file
         rec = recorded[ma.nanoseconds(msg.header.stamp)]
         got = [(p.position.x, p.position.y, p.orientation.w, p.orientation.x) for p in msg.poses]
