@@ -5,7 +5,8 @@ calls), each called many times inside a numba loop on a copy of a Simulator's cu
 Python call overhead): predict (translation stacks), spins (the sliding spheres' spin
 prediction), pairs, walls, accelerations (drive, base friction, forces -> accelerations),
 correct (translation stacks), finish (spin correction, speed guards, periodic wrap, skin check),
-rebuild (one list build times the builds per step). The whole step is timed by ``sim.run``;
+settle (a settle plan's one pass in place of predict, accelerations, correct and finish:
+``kernels/step.settle_spheres``), rebuild (one list build times the builds per step). The whole step is timed by ``sim.run``;
 'rest' is what the stages leave of it (force zeroing, the loop around them, samples, the Python
 call per chunk). The minimum of the repetitions is kept: other processes only ever add time.
 Stages that mutate what they read (accelerations scales the forces, finish corrects the spin
@@ -24,10 +25,16 @@ from sawtooth_twin.engine.kernels.cell_list import build_neighbours
 from sawtooth_twin.engine.kernels.integrators import correct_all, predict_all
 from sawtooth_twin.engine.kernels.jit import JIT_OPTIONS
 from sawtooth_twin.engine.kernels.pairs import pair_forces
-from sawtooth_twin.engine.kernels.step import accelerations, finish_step, predict_spins
+from sawtooth_twin.engine.kernels.step import (
+    accelerations,
+    finish_step,
+    predict_spins,
+    settle_spheres,
+)
 from sawtooth_twin.engine.kernels.walls import build_wall_items, wall_item_forces
 
-PARTS = ("predict", "spins", "pairs", "walls", "accelerations", "correct", "finish", "rebuild")
+PARTS = ("predict", "spins", "pairs", "walls", "accelerations", "correct", "finish", "settle",
+         "rebuild")
 
 
 @lru_cache(maxsize=8)
@@ -84,6 +91,12 @@ def _loops(gear: bool, base: bool, drive: bool, periodic: bool):
             finish_step(GEAR, BASE, PERIODIC, True, spheres, rot_f, alpha_f, ref_pos, stale, prm)
 
     @numba.njit(**opts)
+    def settle(K, tr, image, x_f, v_f, force_f, ref_f, stale, prm, step, drive):
+        for _ in range(K):
+            settle_spheres(GEAR, DRIVE, PERIODIC, True, step, tr, image, x_f, v_f, force_f,
+                           ref_f, stale, prm, drive)
+
+    @numba.njit(**opts)
     def rebuild(K, pos, cutoff, period, pairs, w, inv_bin, reach, wstart, wi, witem):
         pstart, pi, pj, since, spare_start, spare_j, spare_since = pairs
         for _ in range(K):
@@ -92,7 +105,8 @@ def _loops(gear: bool, base: bool, drive: bool, periodic: bool):
             build_wall_items(pos, w, inv_bin, reach, wstart, wi, witem)
 
     return dict(predict=predict, spins=spins, correct=correct, pairs=pairs, walls=walls,
-                accel=accel, accel_copy=accel_copy, finish=finish, rebuild=rebuild)
+                accel=accel, accel_copy=accel_copy, finish=finish, settle=settle,
+                rebuild=rebuild)
 
 
 def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, float]:
@@ -160,6 +174,13 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     jobs["accelerations"] = lambda k: loops["accel"](k, step, spheres, scratch, force0, prm,
                                                      drive)
     jobs["accelerations: copy"] = lambda k: loops["accel_copy"](k, scratch, force0)
+    if plan.settle:  # one pass in place of four
+        for name in ("predict", "correct", "finish", "accelerations", "accelerations: copy"):
+            del jobs[name]
+        m = 2 * n
+        flat = [np.zeros(m) for _ in range(3)]
+        jobs["settle"] = lambda k: loops["settle"](
+            k, tr, fresh.image, *flat, nl.ref_positions.reshape(m), stale, prm, step, drive)
     out = {}
     for name, job in jobs.items():
         job(1)  # compile (once per process)
@@ -172,5 +193,6 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
             job(calls)
             best = min(best, time.perf_counter() - t0)
         out[name] = best / calls
-    out["accelerations"] -= out.pop("accelerations: copy")
+    if "accelerations" in out:
+        out["accelerations"] -= out.pop("accelerations: copy")
     return out

@@ -76,9 +76,10 @@ PLANS: list[tuple[tuple[str, ...], dict]] = [
 
 def full_fields(fields: dict) -> dict:
     """A PLANS entry as every field of a Plan (periodic with the walls, as Plan.of does;
-    observe, flush and resort as a Simulator's defaults unless given)."""
+    observe, flush and resort as a Simulator's defaults unless given; settle off, as for the
+    small scenes of :func:`scene_for`)."""
     return {"periodic": fields["walls"], "observe": True, "flush": True, "resort": True,
-            **fields}
+            "settle": False, **fields}
 
 
 def scene_for(fields: dict):

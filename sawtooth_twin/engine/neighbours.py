@@ -42,7 +42,8 @@ class NeighbourList:
     steps are carried over from it).
     Wall items: wall_start (n + 1,) int64 row offsets into wall_i (capw,) int64 (the sphere)
     and wall_item (capw,) int64 (segment s >= 0 or vertex -1 - v of the wall polylines).
-    ref_positions: (n, 2) [m] unwrapped positions at the last build.
+    ref_positions: (n, 2) [m] positions at the last build, wrapped as the state holds them (a
+    sphere that wraps makes the lists stale).
     stale: (1,) bool, rebuild before the next step; builds: (1,) int64 builds so far.
     """
     pair_start: np.ndarray

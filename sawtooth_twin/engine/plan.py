@@ -5,6 +5,12 @@ from dataclasses import dataclass
 
 from .scene import Scene
 
+# Fewest spheres for a settle plan: below, the separate passes' data stays in the L1 cache and
+# their plain loops beat the one pass, whose loop de-interleaves x and y (the bench-lammps
+# workload on an Intel Xeon, the kernel with the one pass against the one without, in one
+# process: 9-13 % slower on 126 spheres, 6-22 % faster on 500, 16-35 % on 2,000 and 10,000).
+SETTLE_MIN_SPHERES = 256
+
 
 @dataclass(frozen=True)
 class Plan:
@@ -15,7 +21,10 @@ class Plan:
     observe: record contact events (contact durations, post-collision angles); flush: run
     with subnormal numbers flushed to zero (``kernels/fpenv.py``; off only to measure what
     that saves); resort: re-sort the spheres in space at a neighbour-list rebuild
-    (``engine/ordering.py``; off to measure what that saves, and without pairs it does nothing).
+    (``engine/ordering.py``; off to measure what that saves, and without pairs it does nothing);
+    settle: keep the stacks corrected between steps and settle a step and predict the next in
+    one pass (``kernels/step.settle_spheres``): verlet without base friction only, on by
+    default from SETTLE_MIN_SPHERES spheres (off to compare with the separate passes).
     """
     method: str
     pairs: bool
@@ -26,6 +35,7 @@ class Plan:
     observe: bool
     flush: bool = True
     resort: bool = True
+    settle: bool = False
 
     BLOCKS = ("pairs", "walls", "base", "drive", "periodic")
 
@@ -39,12 +49,20 @@ class Plan:
                    base=scene.base is not None,
                    drive=scene.drive is not None,
                    periodic=scene.channel is not None,
-                   observe=observe, flush=flush, resort=resort)
+                   observe=observe, flush=flush, resort=resort,
+                   settle=(scene.integrator.method == "verlet" and scene.base is None
+                           and scene.particles.count >= SETTLE_MIN_SPHERES))
+
+    def __post_init__(self) -> None:
+        if self.settle and (self.method != "verlet" or self.base):
+            raise ValueError("settle is for verlet without base friction: gear5's one pass "
+                             "was slower than its separate passes, and the base's spins need "
+                             "the predicted stack in place")
 
     def variant(self, other: "Plan") -> "Plan":
         """``other``, checked to be this plan with blocks left out (a kernel variant: the same
-        scene run without a term); observe, flush and resort are free. ValueError if it adds a block
-        or names another integrator (whose stacks have another depth)."""
+        scene run without a term); observe, flush, resort and settle are free. ValueError if
+        it adds a block or names another integrator (whose stacks have another depth)."""
         if other.method != self.method:
             raise ValueError(f"the plan's method {other.method!r} is not the scene's "
                              f"integrator {self.method!r}")

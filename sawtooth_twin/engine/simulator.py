@@ -163,7 +163,8 @@ class Simulator:
         self._mean_y0 = float(np.mean(pos[:, 1]))
         self.neighbours = NeighbourList.empty(n, list_capacity, list_capacity)
         self._work = WorkArrays(scratch=np.zeros((4, n, 2)),  # kernel work arrays
-                                touched=np.zeros(n, np.bool_))  # all False between steps
+                                touched=np.zeros(n, np.bool_),  # all False between steps
+                                positions=np.zeros((n, 2)))
         self._min_pair_events = min_pair_events
         self._pair_events = np.zeros((0, 4))  # sized to the pair list in _fit_event_buffers
         self._wall_events = np.zeros((max(1 << 14, 4 * n), 7))

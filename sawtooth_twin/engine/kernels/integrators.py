@@ -7,6 +7,13 @@ Poeschel & Schwager). verlet (K = 3): velocity Verlet; forces that depend on vel
 v(t) + dt a(t). Where an axis has no force, Gear's corrector shrinks r_3..r_5 geometrically:
 the step kernel flushes what would become subnormal (``fpenv``). What Python needs to know of
 each (stack depth, stability limits) is the table in ``engine/integrators.py``.
+
+Two ways to walk a step. ``predict_all`` / ``correct_all`` write the predicted stack in place and
+correct it after the forces (the stack is predicted while the forces are evaluated). The
+pure ``settled`` and ``evaluation_point`` keep the stack corrected: the evaluation point goes
+to separate arrays, and ``settled`` recomputes the prediction from the stack with the same
+arithmetic before it corrects, so both ways give the same numbers, while the second lets the
+step kernel correct one step and predict the next in one pass (``step.settle_spheres``).
 """
 from .jit import inline_kernel
 
@@ -137,3 +144,33 @@ def correct_all(GEAR, r, acc, half_dt2):
             a = half_dt2 * acc[j]
             r1[j] += a
             r2[j] = a
+
+
+
+
+@inline_kernel
+def evaluation_point(GEAR, a0, a1, a2, a3, a4, a5, inv_dt):
+    """(x [m], v [m/s]) that the predictor gives for one column of a corrected stack, given
+    its values a0..a5 (verlet reads a0..a2): the numbers :func:`predict_all` writes."""
+    if GEAR:
+        return (a0 + (a1 + a2 + a3 + a4 + a5),
+                (a1 + 2.0 * a2 + 3.0 * a3 + 4.0 * a4 + 5.0 * a5) * inv_dt)
+    return a0 + (a1 + a2), (a1 + 2.0 * a2) * inv_dt
+
+
+@inline_kernel
+def settled(GEAR, a0, a1, a2, a3, a4, a5, acc, half_dt2):
+    """One column of a corrected stack (values a0..a5) one step later, given the acceleration
+    acc [m/s^2] at its evaluation point: predicted as :func:`predict_all` and corrected as
+    :func:`correct_all` do it, with their arithmetic. Returns the six new values (verlet
+    passes a3..a5 through)."""
+    a = half_dt2 * acc
+    if GEAR:
+        delta = a - (a2 + 3.0 * a3 + 6.0 * a4 + 10.0 * a5)
+        return (a0 + (a1 + a2 + a3 + a4 + a5) + GEAR_ALPHA[0] * delta,
+                a1 + 2.0 * a2 + 3.0 * a3 + 4.0 * a4 + 5.0 * a5 + GEAR_ALPHA[1] * delta,
+                a,
+                a3 + 4.0 * a4 + 10.0 * a5 + GEAR_ALPHA[3] * delta,
+                a4 + 5.0 * a5 + GEAR_ALPHA[4] * delta,
+                a5 + GEAR_ALPHA[5] * delta)
+    return a0 + (a1 + a2), a1 + a2 + a, a, a3, a4, a5

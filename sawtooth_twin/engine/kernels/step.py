@@ -9,7 +9,7 @@ import math
 from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
 from .cell_list import build_neighbours
 from .fpenv import FLUSH, FTZ_DAZ, read_mxcsr, write_mxcsr
-from .integrators import correct, correct_all, predict, predict_all
+from .integrators import correct, correct_all, evaluation_point, predict, predict_all, settled
 from .jit import inline_kernel, kernel
 from .pairs import pair_forces
 from .reorder import resort_spheres
@@ -17,6 +17,17 @@ from .walls import build_wall_items, wall_item_forces
 
 # EVENTS_FULL: an event or sample buffer is full (drain it and call again)
 DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
+
+@inline_kernel
+def drive_force(DRIVE, step, prm, drive):
+    """The drive's force [N] along x on every sphere at step ``step`` (0 without a drive):
+    -m X''(t) of the plate motion X(t) = -A cos(phase + omega t)."""
+    if not DRIVE:
+        return 0.0
+    omega = drive.omega
+    return -prm.mass * drive.amplitude * omega * omega * math.cos(
+        drive.phase + omega * prm.dt * (step - drive.step))
+
 
 @inline_kernel
 def accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive):
@@ -28,11 +39,7 @@ def accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive):
     tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last = spheres
     x_ev, v_ev, w_ev, force, alpha = scratch
     period = prm.period if PERIODIC else 0.0
-    drive_fx = 0.0
-    if DRIVE:
-        omega = drive.omega
-        drive_fx = -prm.mass * drive.amplitude * omega * omega * math.cos(
-            drive.phase + omega * prm.dt * (step - drive.step))
+    drive_fx = drive_force(DRIVE, step, prm, drive)
     for i in range(x_ev.shape[0]):
         fox = force[i, 0]
         if DRIVE:
@@ -63,13 +70,14 @@ def accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive):
 
 
 @inline_kernel
-def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratch, lists, walls,
-             events, prm, drive):
+def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, ACCEL, step, spheres, scratch, lists,
+             walls, events, prm, drive):
     """Accelerations at the evaluation point (x_ev, v_ev, w_ev): force (n, 2), zeroed by the
-    caller (fused with its own loops), gets the contact forces, then :func:`accelerations`
-    makes it the translational acceleration [m/s^2] and alpha (n, 2) the angular one
-    [rad/s^2]. w_ev is read for sliding spheres only. The flags are the caller's compile-time
-    constants.
+    caller (fused with its own loops), gets the contact forces, then, with ACCEL,
+    :func:`accelerations` makes it the translational acceleration [m/s^2] and alpha (n, 2) the
+    angular one [rad/s^2] (without, force keeps the contact forces [N] for
+    :func:`settle_spheres`). w_ev is read for sliding spheres only. The flags are the caller's
+    compile-time constants.
     spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last) state arrays;
     scratch = (x_ev, v_ev, w_ev, force, alpha); lists = (pair_start, pair_i, pair_j, pair_since,
     wall_start, wall_i, wall_item, touched) (see ``neighbours.NeighbourList``; touched: (n,)
@@ -97,7 +105,8 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres, scratc
             worst = o
             worst_i = oi
 
-    accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive)
+    if ACCEL:
+        accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive)
     return worst, worst_i
 
 
@@ -146,9 +155,121 @@ def finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f, ref_pos, s
                 stale[0] = True
         if LISTS:
             dx = tr[0, i, 0] - ref_pos[i, 0]
-            dy = tr[0, i, 1] + image[i] * period - ref_pos[i, 1]
+            dy = tr[0, i, 1] - ref_pos[i, 1]
             if dx * dx + dy * dy > prm.half_skin2:
                 stale[0] = True
+    return -1
+
+
+@inline_kernel
+def stack_rows(GEAR, tr):
+    """The rows r0..r5 of the stack tr (K, n, 2) as flat 1-D arrays (2n,); verlet's r3..r5
+    repeat r2 (unused). Each row is its own reshape: rows of one reshaped (K, 2n) array make
+    settle_spheres 70 % slower, as LLVM then treats them as one object."""
+    m = 2 * tr.shape[1]
+    if GEAR:
+        return (tr[0].reshape(m), tr[1].reshape(m), tr[2].reshape(m), tr[3].reshape(m),
+                tr[4].reshape(m), tr[5].reshape(m))
+    r2 = tr[2].reshape(m)
+    return tr[0].reshape(m), tr[1].reshape(m), r2, r2, r2, r2
+
+
+@inline_kernel
+def column(GEAR, r0, r1, r2, r3, r4, r5, j):
+    """The six values of column j of the stack rows (verlet: a0..a2 and zeros)."""
+    if GEAR:
+        return r0[j], r1[j], r2[j], r3[j], r4[j], r5[j]
+    return r0[j], r1[j], r2[j], 0.0, 0.0, 0.0
+
+
+@inline_kernel
+def store_column(GEAR, r0, r1, r2, r3, r4, r5, j, a0, a1, a2, a3, a4, a5):
+    """Write the values of column j back to the stack rows (verlet: a0..a2)."""
+    r0[j] = a0
+    r1[j] = a1
+    r2[j] = a2
+    if GEAR:
+        r3[j] = a3
+        r4[j] = a4
+        r5[j] = a5
+
+
+@inline_kernel
+def evaluation_points(GEAR, tr, x_f, v_f, force_f, inv_dt):
+    """Write the predictor's evaluation point of the corrected stack tr (K, n, 2) to x_f [m]
+    and v_f [m/s] (2n,) without changing the stack, and zero force_f (2n,)."""
+    r0, r1, r2, r3, r4, r5 = stack_rows(GEAR, tr)
+    for j in range(x_f.shape[0]):
+        a0, a1, a2, a3, a4, a5 = column(GEAR, r0, r1, r2, r3, r4, r5, j)
+        x_f[j], v_f[j] = evaluation_point(GEAR, a0, a1, a2, a3, a4, a5, inv_dt)
+        force_f[j] = 0.0
+
+
+@inline_kernel
+def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, ref_f,
+                   stale, prm, drive):
+    """One pass over the spheres of a scene without base friction, whose stacks stay
+    corrected between steps: turn the contact forces in force_f (2n,) [N] and the drive into
+    accelerations, advance the stack tr (K, n, 2) by the step (``integrators.settled``), do
+    :func:`finish_step`'s checks, then write the next step's evaluation point to x_f [m] and
+    v_f [m/s] (2n,) and zero force_f (:func:`evaluation_points`). ref_f (2n,): the positions
+    [m] at the last list build. The numbers are those of the separate passes; one pass
+    streams the arrays through the cache once instead of five times. So that LLVM vectorises
+    the loop, it has no branch (the checks count; a periodic wrap, rare, is done after it)
+    and reads nothing it has written (what the checks and the evaluation point need stays in
+    registers: a load of a value just stored cannot be forwarded to a vector gather).
+    Returns -1, or the first sphere whose speed is NaN or above the runaway bound."""
+    r0, r1, r2, r3, r4, r5 = stack_rows(GEAR, tr)
+    period = prm.period if PERIODIC else 0.0
+    drive_fx = drive_force(DRIVE, step, prm, drive)
+    n = image.shape[0]
+    fast = 0
+    moved = 0
+    wraps = 0
+    for i in range(n):
+        ix = 2 * i
+        iy = ix + 1
+        fx = force_f[ix]
+        if DRIVE:
+            fx += drive_fx
+        x0, x1, x2, x3, x4, x5 = column(GEAR, r0, r1, r2, r3, r4, r5, ix)
+        y0, y1, y2, y3, y4, y5 = column(GEAR, r0, r1, r2, r3, r4, r5, iy)
+        x0, x1, x2, x3, x4, x5 = settled(GEAR, x0, x1, x2, x3, x4, x5, fx * prm.inv_m,
+                                         prm.half_dt2)
+        y0, y1, y2, y3, y4, y5 = settled(GEAR, y0, y1, y2, y3, y4, y5,
+                                         force_f[iy] * prm.inv_m, prm.half_dt2)
+        store_column(GEAR, r0, r1, r2, r3, r4, r5, ix, x0, x1, x2, x3, x4, x5)
+        store_column(GEAR, r0, r1, r2, r3, r4, r5, iy, y0, y1, y2, y3, y4, y5)
+        fast += not x1 * x1 + y1 * y1 <= prm.vmax_dt2
+        if PERIODIC:  # counted here, wrapped after the loop
+            wraps += (y0 >= period) + (y0 < 0.0)
+        if LISTS:
+            dx = x0 - ref_f[ix]
+            dy = y0 - ref_f[iy]
+            moved += dx * dx + dy * dy > prm.half_skin2
+        x_f[ix], v_f[ix] = evaluation_point(GEAR, x0, x1, x2, x3, x4, x5, prm.inv_dt)
+        x_f[iy], v_f[iy] = evaluation_point(GEAR, y0, y1, y2, y3, y4, y5, prm.inv_dt)
+        force_f[ix] = 0.0
+        force_f[iy] = 0.0
+    if PERIODIC and wraps:
+        for i in range(n):
+            iy = 2 * i + 1
+            if r0[iy] >= period:
+                r0[iy] -= period
+                image[i] += 1
+            elif r0[iy] < 0.0:
+                r0[iy] += period
+                image[i] -= 1
+            else:
+                continue
+            y0, y1, y2, y3, y4, y5 = column(GEAR, r0, r1, r2, r3, r4, r5, iy)
+            x_f[iy], v_f[iy] = evaluation_point(GEAR, y0, y1, y2, y3, y4, y5, prm.inv_dt)
+    if moved or wraps:  # a wrapped sphere's wall list names its old image's walls
+        stale[0] = True
+    if fast:
+        for i in range(n):
+            if not r1[2 * i] * r1[2 * i] + r1[2 * i + 1] * r1[2 * i + 1] <= prm.vmax_dt2:
+                return i
     return -1
 
 
@@ -180,12 +301,12 @@ def write_sample(tr, image, period, mass, inv_dt, step, dt, samples, n_samples):
 
 
 @inline_kernel
-def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs, walls, wall_list,
-                  ref_pos):
-    """Rebuild the pair and wall lists from the current positions and remember the unwrapped
-    positions [m] for the rebuild rule. pairs = (pair_start, pair_i, pair_j, pair_since,
-    spare_start, spare_j, spare_since), wall_list = (wall_start, wall_i, wall_item).
-    Returns False if a list overflowed."""
+def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, period, prm, pairs, walls, wall_list, ref_pos):
+    """Rebuild the pair and wall lists from the current positions and remember them [m] for
+    the rebuild rule (as the state holds them, wrapped: a sphere that wraps forces a rebuild,
+    so its image is the build's until the next one). pairs = (pair_start, pair_i, pair_j,
+    pair_since, spare_start, spare_j, spare_since), wall_list = (wall_start, wall_i,
+    wall_item). Returns False if a list overflowed."""
     if PAIRS:
         pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since = pairs
         if not build_neighbours(tr[0], prm.cutoff, period, pair_start, pair_i, pair_j, OBSERVE,
@@ -196,9 +317,7 @@ def rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs, walls, w
         if not build_wall_items(tr[0], walls, prm.inv_bin, prm.wall_reach, wall_start, wall_i,
                                 wall_item):
             return False
-    for i in range(tr.shape[1]):
-        ref_pos[i, 0] = tr[0, i, 0]
-        ref_pos[i, 1] = tr[0, i, 1] + image[i] * period
+    ref_pos[:] = tr[0]
     return True
 
 
@@ -214,6 +333,7 @@ def make_step_kernel(plan, *, cache=True):
     OBSERVE = plan.observe
     LISTS = PAIRS or WALLS  # neighbour structures with the skin rebuild rule
     RESORT = plan.resort and PAIRS  # spatial re-sort at a rebuild (engine/ordering.py)
+    SETTLE = plan.settle  # stacks corrected between steps, one pass per step (settle_spheres)
 
     @kernel(cache=cache)
     def run_steps(nsteps, step0, state, neighbours, order, walls, buffers, workspace, sample_every,
@@ -234,12 +354,13 @@ def make_step_kernel(plan, *, cache=True):
         (pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since, wall_start,
          wall_i, wall_item, ref_pos, stale, builds) = neighbours
         pair_events, n_pair_events, wall_events, n_wall_events, samples, n_samples = buffers
-        scratch, touched = workspace
+        scratch, touched, positions = workspace
         ids, last_sort, sorts = order
         n = tr.shape[1]
         m = 2 * n
         period = prm.period if PERIODIC else 0.0
-        x_ev = tr[0]  # the predictors leave the evaluation positions in r_0
+        # predict_all leaves the evaluation positions in r_0; settle_spheres writes them apart
+        x_ev = positions if SETTLE else tr[0]
         v_ev = scratch[0]
         w_ev = scratch[1]
         force = scratch[2]
@@ -252,24 +373,28 @@ def make_step_kernel(plan, *, cache=True):
         # flat (K, 2n) / (2n,) views for the vectorised integrator loops
         tr_f = tr.reshape((tr.shape[0], m))
         rot_f = rot.reshape((rot.shape[0], m))
+        x_f = x_ev.reshape(m)
         v_f = v_ev.reshape(m)
+        ref_f = ref_pos.reshape(m)
         w_f = w_ev.reshape(m)
         force_f = force.reshape(m)
         alpha_f = alpha.reshape(m)
         work = (x_ev, v_ev, w_ev, force, alpha)
         if nsteps == 0:
             if LISTS and stale[0]:
-                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs,
-                                     walls, wall_list, ref_pos):
+                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, period, prm, pairs, walls,
+                                     wall_list, ref_pos):
                     return NEIGHBOURS_FULL, 0, -1, 0.0
                 stale[0] = False
                 builds[0] += 1
             for j in range(m):
+                if SETTLE:
+                    x_f[j] = tr_f[0, j]
                 v_f[j] = tr_f[1, j] * prm.inv_dt
                 w_f[j] = rot_f[1, j] * prm.inv_dt
                 force_f[j] = 0.0
-            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step0, spheres,
-                                      work, lists, walls, events, prm, drive)
+            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, True, step0,
+                                      spheres, work, lists, walls, events, prm, drive)
             for j in range(m):
                 tr_f[2, j] = prm.half_dt2 * force_f[j]
                 if BASE:
@@ -286,29 +411,40 @@ def make_step_kernel(plan, *, cache=True):
                     return EVENTS_FULL, s, -1, 0.0
                 if WALLS and wall_events.shape[0] - n_wall_events[0] < n:
                     return EVENTS_FULL, s, -1, 0.0
+            resorted = False
             if LISTS and stale[0]:
                 if RESORT and step - last_sort[0] >= prm.resort_steps:
                     resort_spheres(spheres, ids, prm.cutoff, period, pairs, events)
                     last_sort[0] = step
                     sorts[0] += 1
-                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, image, period, prm, pairs,
-                                     walls, wall_list, ref_pos):
+                    resorted = True
+                if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, period, prm, pairs, walls,
+                                     wall_list, ref_pos):
                     return NEIGHBOURS_FULL, s, -1, 0.0
                 stale[0] = False
                 builds[0] += 1
 
-            predict_all(GEAR, tr_f, v_f, prm.inv_dt)
-            for j in range(m):
-                force_f[j] = 0.0
-            if BASE:
-                predict_spins(GEAR, rolling, rot_f, w_f, prm.inv_dt)
-            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, step, spheres,
-                                      work, lists, walls, events, prm, drive)
+            if not SETTLE:
+                predict_all(GEAR, tr_f, v_f, prm.inv_dt)
+                for j in range(m):
+                    force_f[j] = 0.0
+                if BASE:
+                    predict_spins(GEAR, rolling, rot_f, w_f, prm.inv_dt)
+            elif s == 0 or resorted:
+                # the previous settle_spheres wrote this step's evaluation point, unless the
+                # step is a call's first or the spheres were re-sorted since
+                evaluation_points(GEAR, tr, x_f, v_f, force_f, prm.inv_dt)
+            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, not SETTLE,
+                                      step, spheres, work, lists, walls, events, prm, drive)
             if worst > prm.max_overlap:
                 return OVERLAP, s, worst_i, worst
-            correct_all(GEAR, tr_f, force_f, prm.half_dt2)
-            bad = finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f, ref_pos,
-                              stale, prm)
+            if SETTLE:
+                bad = settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f,
+                                     force_f, ref_f, stale, prm, drive)
+            else:
+                correct_all(GEAR, tr_f, force_f, prm.half_dt2)
+                bad = finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f,
+                                  ref_pos, stale, prm)
             if bad >= 0:
                 status, value = speed_status(tr, bad, prm.inv_dt)
                 return status, s, bad, value

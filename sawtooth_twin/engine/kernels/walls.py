@@ -144,21 +144,27 @@ def wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k
             worst = overlap
             worst_i = i
     if track:
+        # Few steps begin or end a contact: count them in a loop that vectorises, and walk
+        # the spheres for the events only in a step that has some.
+        changes = 0
         for i in range(n):
-            if touched[i] != (wall_since[i] >= 0):  # a contact begins or ends: rare
-                if touched[i]:
-                    wall_since[i] = step
-                else:
-                    k = n_events[0]
-                    if k < events.shape[0]:
-                        events[k, 0] = i
-                        events[k, 1] = wall_since[i]
-                        events[k, 2] = step
-                        events[k, 3] = vel[i, 0]
-                        events[k, 4] = vel[i, 1]
-                        events[k, 5] = wall_last[i, 1]
-                        events[k, 6] = wall_last[i, 3]
-                        n_events[0] = k + 1
-                    wall_since[i] = -1
-            touched[i] = False
+            changes += touched[i] != (wall_since[i] >= 0)
+        if changes:
+            for i in range(n):
+                if touched[i] != (wall_since[i] >= 0):
+                    if touched[i]:
+                        wall_since[i] = step
+                    else:
+                        k = n_events[0]
+                        if k < events.shape[0]:
+                            events[k, 0] = i
+                            events[k, 1] = wall_since[i]
+                            events[k, 2] = step
+                            events[k, 3] = vel[i, 0]
+                            events[k, 4] = vel[i, 1]
+                            events[k, 5] = wall_last[i, 1]
+                            events[k, 6] = wall_last[i, 3]
+                            n_events[0] = k + 1
+                        wall_since[i] = -1
+        touched[:] = False
     return worst, worst_i
