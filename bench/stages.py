@@ -6,9 +6,9 @@ Python call overhead): predict (translation stacks), spins (the sliding spheres'
 prediction), pairs, walls, accelerations (drive, base friction, forces -> accelerations),
 correct (translation stacks), finish (spin correction, speed guards, periodic wrap, skin check),
 settle (a settle plan's one pass in place of predict, accelerations, correct and finish:
-``kernels/step.settle_spheres``), rebuild (one list build times the builds per step). The whole step is timed by ``sim.run``;
-'rest' is what the stages leave of it (force zeroing, the loop around them, samples, the Python
-call per chunk). The minimum of the repetitions is kept: other processes only ever add time.
+``kernels/step.settle_spheres``), rebuild (one list build times the builds per step). The
+whole step is timed by ``sim.run``; 'rest' is what the stages leave of it (force zeroing, the
+loop around them, samples, the Python call per chunk). The minimum of the repetitions is kept: other processes only ever add time.
 Stages that mutate what they read (accelerations scales the forces, finish corrects the spin
 stacks) run on state that is copied back before each repetition.
 """
@@ -93,8 +93,8 @@ def _loops(gear: bool, base: bool, drive: bool, periodic: bool):
     @numba.njit(**opts)
     def settle(K, tr, image, x_f, v_f, force_f, ref_f, stale, prm, step, drive):
         for _ in range(K):
-            settle_spheres(GEAR, DRIVE, PERIODIC, True, step, tr, image, x_f, v_f, force_f,
-                           ref_f, stale, prm, drive)
+            settle_spheres(DRIVE, PERIODIC, True, step, tr, image, x_f, v_f, force_f, ref_f,
+                           stale, prm, drive)
 
     @numba.njit(**opts)
     def rebuild(K, pos, cutoff, period, pairs, w, inv_bin, reach, wstart, wi, witem):

@@ -9,11 +9,13 @@ the step kernel flushes what would become subnormal (``fpenv``). What Python nee
 each (stack depth, stability limits) is the table in ``engine/integrators.py``.
 
 Two ways to walk a step. ``predict_all`` / ``correct_all`` write the predicted stack in place and
-correct it after the forces (the stack is predicted while the forces are evaluated). The
-pure ``settled`` and ``evaluation_point`` keep the stack corrected: the evaluation point goes
-to separate arrays, and ``settled`` recomputes the prediction from the stack with the same
-arithmetic before it corrects, so both ways give the same numbers, while the second lets the
-step kernel correct one step and predict the next in one pass (``step.settle_spheres``).
+correct it after the forces (the stack is predicted while the forces are evaluated). For
+verlet, the pure ``settled`` and ``evaluation_point`` keep the stack corrected instead: the
+evaluation point goes to separate arrays, and ``settled`` recomputes the prediction from the
+stack with the same arithmetic before it corrects, so both ways give the same numbers bit for
+bit, while the second lets the step kernel correct one step and predict the next in one pass
+(``step.settle_spheres``). gear5 has no such pair: done this way its pass, which predicts twice,
+was slower than its separate passes.
 """
 from .jit import inline_kernel
 
@@ -148,29 +150,18 @@ def correct_all(GEAR, r, acc, half_dt2):
 
 
 
+
 @inline_kernel
-def evaluation_point(GEAR, a0, a1, a2, a3, a4, a5, inv_dt):
-    """(x [m], v [m/s]) that the predictor gives for one column of a corrected stack, given
-    its values a0..a5 (verlet reads a0..a2): the numbers :func:`predict_all` writes."""
-    if GEAR:
-        return (a0 + (a1 + a2 + a3 + a4 + a5),
-                (a1 + 2.0 * a2 + 3.0 * a3 + 4.0 * a4 + 5.0 * a5) * inv_dt)
+def evaluation_point(a0, a1, a2, inv_dt):
+    """(x [m], v [m/s]) that verlet's predictor gives for one column (a0, a1, a2) of a
+    corrected stack, without writing it: the numbers :func:`predict_all` writes."""
     return a0 + (a1 + a2), (a1 + 2.0 * a2) * inv_dt
 
 
 @inline_kernel
-def settled(GEAR, a0, a1, a2, a3, a4, a5, acc, half_dt2):
-    """One column of a corrected stack (values a0..a5) one step later, given the acceleration
-    acc [m/s^2] at its evaluation point: predicted as :func:`predict_all` and corrected as
-    :func:`correct_all` do it, with their arithmetic. Returns the six new values (verlet
-    passes a3..a5 through)."""
+def settled(a0, a1, a2, acc, half_dt2):
+    """One column (a0, a1, a2) of a corrected verlet stack one step later, given the
+    acceleration acc [m/s^2] at its evaluation point: predicted as :func:`predict_all` and
+    corrected as :func:`correct_all` do it, with their arithmetic."""
     a = half_dt2 * acc
-    if GEAR:
-        delta = a - (a2 + 3.0 * a3 + 6.0 * a4 + 10.0 * a5)
-        return (a0 + (a1 + a2 + a3 + a4 + a5) + GEAR_ALPHA[0] * delta,
-                a1 + 2.0 * a2 + 3.0 * a3 + 4.0 * a4 + 5.0 * a5 + GEAR_ALPHA[1] * delta,
-                a,
-                a3 + 4.0 * a4 + 10.0 * a5 + GEAR_ALPHA[3] * delta,
-                a4 + 5.0 * a5 + GEAR_ALPHA[4] * delta,
-                a5 + GEAR_ALPHA[5] * delta)
-    return a0 + (a1 + a2), a1 + a2 + a, a, a3, a4, a5
+    return a0 + (a1 + a2), a1 + a2 + a, a

@@ -18,6 +18,7 @@ from .walls import build_wall_items, wall_item_forces
 # EVENTS_FULL: an event or sample buffer is full (drain it and call again)
 DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
 
+
 @inline_kernel
 def drive_force(DRIVE, step, prm, drive):
     """The drive's force [N] along x on every sphere at step ``step`` (0 without a drive):
@@ -162,64 +163,40 @@ def finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f, ref_pos, s
 
 
 @inline_kernel
-def stack_rows(GEAR, tr):
-    """The rows r0..r5 of the stack tr (K, n, 2) as flat 1-D arrays (2n,); verlet's r3..r5
-    repeat r2 (unused). Each row is its own reshape: rows of one reshaped (K, 2n) array make
-    settle_spheres 70 % slower, as LLVM then treats them as one object."""
+def stack_rows(tr):
+    """The rows r0, r1, r2 of a verlet stack tr (3, n, 2) as flat 1-D arrays (2n,). Each row
+    is its own reshape: as rows of one reshaped (3, 2n) array, which LLVM treats as one object,
+    a side measurement of settle_spheres' loop ran 70 % slower."""
     m = 2 * tr.shape[1]
-    if GEAR:
-        return (tr[0].reshape(m), tr[1].reshape(m), tr[2].reshape(m), tr[3].reshape(m),
-                tr[4].reshape(m), tr[5].reshape(m))
-    r2 = tr[2].reshape(m)
-    return tr[0].reshape(m), tr[1].reshape(m), r2, r2, r2, r2
+    return tr[0].reshape(m), tr[1].reshape(m), tr[2].reshape(m)
 
 
 @inline_kernel
-def column(GEAR, r0, r1, r2, r3, r4, r5, j):
-    """The six values of column j of the stack rows (verlet: a0..a2 and zeros)."""
-    if GEAR:
-        return r0[j], r1[j], r2[j], r3[j], r4[j], r5[j]
-    return r0[j], r1[j], r2[j], 0.0, 0.0, 0.0
-
-
-@inline_kernel
-def store_column(GEAR, r0, r1, r2, r3, r4, r5, j, a0, a1, a2, a3, a4, a5):
-    """Write the values of column j back to the stack rows (verlet: a0..a2)."""
-    r0[j] = a0
-    r1[j] = a1
-    r2[j] = a2
-    if GEAR:
-        r3[j] = a3
-        r4[j] = a4
-        r5[j] = a5
-
-
-@inline_kernel
-def evaluation_points(GEAR, tr, x_f, v_f, force_f, inv_dt):
-    """Write the predictor's evaluation point of the corrected stack tr (K, n, 2) to x_f [m]
-    and v_f [m/s] (2n,) without changing the stack, and zero force_f (2n,)."""
-    r0, r1, r2, r3, r4, r5 = stack_rows(GEAR, tr)
+def evaluation_points(tr, x_f, v_f, force_f, inv_dt):
+    """Write verlet's evaluation point of the corrected stack tr (3, n, 2) to x_f [m] and v_f
+    [m/s] (2n,) without changing the stack, and zero force_f (2n,)."""
+    r0, r1, r2 = stack_rows(tr)
     for j in range(x_f.shape[0]):
-        a0, a1, a2, a3, a4, a5 = column(GEAR, r0, r1, r2, r3, r4, r5, j)
-        x_f[j], v_f[j] = evaluation_point(GEAR, a0, a1, a2, a3, a4, a5, inv_dt)
+        x_f[j], v_f[j] = evaluation_point(r0[j], r1[j], r2[j], inv_dt)
         force_f[j] = 0.0
 
 
 @inline_kernel
-def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, ref_f,
-                   stale, prm, drive):
-    """One pass over the spheres of a scene without base friction, whose stacks stay
+def settle_spheres(DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, ref_f, stale,
+                   prm, drive):
+    """One pass over the spheres of a verlet scene without base friction, whose stacks stay
     corrected between steps: turn the contact forces in force_f (2n,) [N] and the drive into
-    accelerations, advance the stack tr (K, n, 2) by the step (``integrators.settled``), do
+    accelerations, advance the stack tr (3, n, 2) by the step (``integrators.settled``), do
     :func:`finish_step`'s checks, then write the next step's evaluation point to x_f [m] and
     v_f [m/s] (2n,) and zero force_f (:func:`evaluation_points`). ref_f (2n,): the positions
-    [m] at the last list build. The numbers are those of the separate passes; one pass
-    streams the arrays through the cache once instead of five times. So that LLVM vectorises
-    the loop, it has no branch (the checks count; a periodic wrap, rare, is done after it)
-    and reads nothing it has written (what the checks and the evaluation point need stays in
-    registers: a load of a value just stored cannot be forwarded to a vector gather).
-    Returns -1, or the first sphere whose speed is NaN or above the runaway bound."""
-    r0, r1, r2, r3, r4, r5 = stack_rows(GEAR, tr)
+    [m] at the last list build. The numbers are those of the separate passes bit for bit; one
+    pass streams the arrays through the cache once instead of five times. So that LLVM
+    vectorises the loop, it has no branch (the checks count; a periodic wrap, rare, is done
+    after it) and reads nothing it has written (the values the checks and the evaluation point
+    need stay in registers: in a vectorised loop a load of a value just stored became a gather
+    that waited for the store). Returns -1, or the first sphere whose speed is NaN or above
+    the runaway bound."""
+    r0, r1, r2 = stack_rows(tr)
     period = prm.period if PERIODIC else 0.0
     drive_fx = drive_force(DRIVE, step, prm, drive)
     n = image.shape[0]
@@ -232,14 +209,14 @@ def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, forc
         fx = force_f[ix]
         if DRIVE:
             fx += drive_fx
-        x0, x1, x2, x3, x4, x5 = column(GEAR, r0, r1, r2, r3, r4, r5, ix)
-        y0, y1, y2, y3, y4, y5 = column(GEAR, r0, r1, r2, r3, r4, r5, iy)
-        x0, x1, x2, x3, x4, x5 = settled(GEAR, x0, x1, x2, x3, x4, x5, fx * prm.inv_m,
-                                         prm.half_dt2)
-        y0, y1, y2, y3, y4, y5 = settled(GEAR, y0, y1, y2, y3, y4, y5,
-                                         force_f[iy] * prm.inv_m, prm.half_dt2)
-        store_column(GEAR, r0, r1, r2, r3, r4, r5, ix, x0, x1, x2, x3, x4, x5)
-        store_column(GEAR, r0, r1, r2, r3, r4, r5, iy, y0, y1, y2, y3, y4, y5)
+        x0, x1, x2 = settled(r0[ix], r1[ix], r2[ix], fx * prm.inv_m, prm.half_dt2)
+        y0, y1, y2 = settled(r0[iy], r1[iy], r2[iy], force_f[iy] * prm.inv_m, prm.half_dt2)
+        r0[ix] = x0
+        r1[ix] = x1
+        r2[ix] = x2
+        r0[iy] = y0
+        r1[iy] = y1
+        r2[iy] = y2
         fast += not x1 * x1 + y1 * y1 <= prm.vmax_dt2
         if PERIODIC:  # counted here, wrapped after the loop
             wraps += (y0 >= period) + (y0 < 0.0)
@@ -247,8 +224,8 @@ def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, forc
             dx = x0 - ref_f[ix]
             dy = y0 - ref_f[iy]
             moved += dx * dx + dy * dy > prm.half_skin2
-        x_f[ix], v_f[ix] = evaluation_point(GEAR, x0, x1, x2, x3, x4, x5, prm.inv_dt)
-        x_f[iy], v_f[iy] = evaluation_point(GEAR, y0, y1, y2, y3, y4, y5, prm.inv_dt)
+        x_f[ix], v_f[ix] = evaluation_point(x0, x1, x2, prm.inv_dt)
+        x_f[iy], v_f[iy] = evaluation_point(y0, y1, y2, prm.inv_dt)
         force_f[ix] = 0.0
         force_f[iy] = 0.0
     if PERIODIC and wraps:
@@ -262,8 +239,7 @@ def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, forc
                 image[i] -= 1
             else:
                 continue
-            y0, y1, y2, y3, y4, y5 = column(GEAR, r0, r1, r2, r3, r4, r5, iy)
-            x_f[iy], v_f[iy] = evaluation_point(GEAR, y0, y1, y2, y3, y4, y5, prm.inv_dt)
+            x_f[iy], v_f[iy] = evaluation_point(r0[iy], r1[iy], r2[iy], prm.inv_dt)
     if moved or wraps:  # a wrapped sphere's wall list names its old image's walls
         stale[0] = True
     if fast:
@@ -433,14 +409,14 @@ def make_step_kernel(plan, *, cache=True):
             elif s == 0 or resorted:
                 # the previous settle_spheres wrote this step's evaluation point, unless the
                 # step is a call's first or the spheres were re-sorted since
-                evaluation_points(GEAR, tr, x_f, v_f, force_f, prm.inv_dt)
+                evaluation_points(tr, x_f, v_f, force_f, prm.inv_dt)
             worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, not SETTLE,
                                       step, spheres, work, lists, walls, events, prm, drive)
             if worst > prm.max_overlap:
                 return OVERLAP, s, worst_i, worst
             if SETTLE:
-                bad = settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f,
-                                     force_f, ref_f, stale, prm, drive)
+                bad = settle_spheres(DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f,
+                                     ref_f, stale, prm, drive)
             else:
                 correct_all(GEAR, tr_f, force_f, prm.half_dt2)
                 bad = finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f,
