@@ -8,7 +8,7 @@ from .scene import Scene
 # Fewest spheres for a settle plan: below, the separate passes' data stays in the L1 cache and
 # their plain loops beat the one pass, whose loop de-interleaves x and y (the bench-lammps
 # workload on an Intel Xeon, the kernel with the one pass against the one without, in one
-# process: 9-13 % slower on 126 spheres, 6-22 % faster on 500, 16-35 % on 2,000 and 10,000).
+# process: 10-15 % slower on 126 spheres, 10-22 % faster on 500, 18-35 % on 2,000 and 10,000).
 SETTLE_MIN_SPHERES = 256
 
 

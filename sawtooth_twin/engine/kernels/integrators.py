@@ -148,9 +148,6 @@ def correct_all(GEAR, r, acc, half_dt2):
             r2[j] = a
 
 
-
-
-
 @inline_kernel
 def evaluation_point(a0, a1, a2, inv_dt):
     """(x [m], v [m/s]) that verlet's predictor gives for one column (a0, a1, a2) of a
