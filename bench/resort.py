@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -28,6 +27,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from bench.ab import alternate, ratio  # noqa: E402
 from bench.cpu import cpu_model  # noqa: E402
 from bench.engine_speed import standard  # noqa: E402
 from bench.lammps.workload import Workload  # noqa: E402
@@ -61,27 +61,17 @@ def case(scene: Scene, warmup: float, shuffle: bool) -> dict[str, Simulator]:
 
 
 def measure(sims: dict[str, Simulator], steps: int, repeats: int) -> dict:
-    """Both simulators advance by the same steps in turn (so at the same drive phase: the cost
-    of a step follows the phase), which goes first alternating; wall and CPU time."""
+    """The two simulators timed side by side (``bench/ab.py``), with the lists' slot gaps and
+    the cost of one re-sort."""
     n = len(sims["on"].tracers)
-    ns = {k: [] for k in sims}
-    cpu = {k: [] for k in sims}
-    for name, sim in sims.items():
-        sim.run_steps(max(1, steps // 10))  # the first re-sort, and caches warm
-    for r in range(repeats):
-        for name in (("on", "off") if r % 2 == 0 else ("off", "on")):
-            t0, c0 = time.perf_counter(), time.process_time()
-            sims[name].run_steps(steps)
-            ns[name].append((time.perf_counter() - t0) / (steps * n) * 1e9)
-            cpu[name].append((time.process_time() - c0) / (steps * n) * 1e9)
+    t = alternate(sims, steps, repeats)
     on = sims["on"]
     pairs = on.neighbours.pairs()
-    return {"spheres": n, "steps": steps, "on": statistics.median(ns["on"]),
-            "off": statistics.median(ns["off"]),
-            "ratio": statistics.median(b / a for a, b in zip(ns["on"], ns["off"])),
-            "cpu_ratio": statistics.median(b / a for a, b in zip(cpu["on"], cpu["off"])),
-            "runs_on": ns["on"], "runs_off": ns["off"], "cpu_on": cpu["on"],
-            "cpu_off": cpu["off"], "sorts": int(on.order.sorts[0]),
+    return {"spheres": n, "steps": steps, "on": t["on"]["median"], "off": t["off"]["median"],
+            "ratio": ratio(t["on"], t["off"]), "cpu_ratio": ratio(t["on"], t["off"], "cpu_runs"),
+            "runs_on": t["on"]["runs"], "runs_off": t["off"]["runs"],
+            "cpu_on": t["on"]["cpu_runs"], "cpu_off": t["off"]["cpu_runs"],
+            "sorts": int(on.order.sorts[0]),
             "builds": int(on.neighbours.builds[0]),
             "slot_gap_on": float(np.median(np.abs(pairs[:, 0] - pairs[:, 1]))),
             "slot_gap_off": float(np.median(np.abs(np.diff(sims["off"].neighbours.pairs(),

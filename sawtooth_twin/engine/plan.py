@@ -5,10 +5,9 @@ from dataclasses import dataclass
 
 from .scene import Scene
 
-# Fewest spheres for a settle plan: below, the separate passes' data stays in the L1 cache and
-# their plain loops beat the one pass, whose loop de-interleaves x and y (the bench-lammps
-# workload on an Intel Xeon, the kernel with the one pass against the one without, in one
-# process: 10-15 % slower on 126 spheres, 10-22 % faster on 500, 18-35 % on 2,000 and 10,000).
+# Fewest spheres for a settle plan: below, the data stays in the L1 cache and the one pass
+# gains nothing over the separate passes (bench/settle.py on an Intel Xeon: 0.99x on 126
+# spheres, 1.13x on 500, 1.29x on 2,000, 1.21x on 10,000).
 SETTLE_MIN_SPHERES = 256
 
 

@@ -46,8 +46,8 @@ WorkArrays = namedtuple("WorkArrays", ["scratch", "touched", "positions"])
 WorkArrays.__doc__ = """Work arrays: scratch (4, n, 2) evaluated velocities, spins, forces (then
 accelerations), angular accelerations; touched (n,) bool, all False between calls; positions
 (n, 2) the evaluated positions of settle plans (``step.settle_spheres``; an array of its own:
-as a plane of scratch, next to the forces the pair loop adds into, the kernel ran 24 % slower
-on 126 spheres)."""
+as a plane of scratch, next to the forces the pair loop adds into, the kernel ran 24 % slower in
+a side measurement on 126 spheres)."""
 
 DriveTerms = namedtuple("DriveTerms", ["amplitude", "omega", "phase", "step"])
 DriveTerms.__doc__ = """The drive X(t) = -amplitude cos(phase + omega dt (k - step)) at step k:
