@@ -1,8 +1,10 @@
-"""What verlet's one pass per step (``Plan.settle``, ``kernels/step.settle_spheres``) saves: the
-bench-lammps workload's kernel with it and without it, side by side in one process.
+"""What the one pass per step (``Plan.settle``, ``kernels/step.settle_spheres``) saves: the
+bench-lammps workload's kernel with it and without it, side by side in one process, for each
+integrator.
 
 Usage (from the repository root):
-    .venv/bin/python bench/settle.py [--sizes 126 500 2000 10000] [--repeats 9]
+    .venv/bin/python bench/settle.py [--sizes 126 500 2000 10000] [--methods verlet gear5]
+                                     [--repeats 9]
 
 For each size one warmed state (the workload's 0.4 s warm-up) is handed to a simulator with the
 one pass and one with the separate passes (the same scene; only the plan's ``settle`` differs,
@@ -36,14 +38,16 @@ OUT = ROOT / "docs" / "benchmarks"
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[126, 500, 2000, 10000])
+    ap.add_argument("--methods", nargs="+", choices=["verlet", "gear5"],
+                    default=["verlet", "gear5"])
     ap.add_argument("--repeats", type=int, default=9)
     ap.add_argument("--particle-steps", type=float, default=1e7)
     args = ap.parse_args()
     cpu = cpu_model()
     print(f"CPU: {cpu}", flush=True)
     rows = []
-    for n in args.sizes:
-        scene = Scene.from_dict(Workload(n).scene_dict("verlet"))
+    for method, n in ((m, n) for m in args.methods for n in args.sizes):
+        scene = Scene.from_dict(Workload(n).scene_dict(method))
         warm = Simulator(scene)
         warm.run(0.4)
         sims = {}
@@ -54,23 +58,24 @@ def main() -> None:
         steps = max(200, round(args.particle_steps / n))
         t = alternate(sims, steps, args.repeats)
         same = np.array_equal(sims["one pass"].state.trans, sims["separate"].state.trans)
-        r = {"spheres": n, "steps": steps, "one_pass": t["one pass"]["median"],
+        r = {"method": method, "spheres": n, "steps": steps, "one_pass": t["one pass"]["median"],
              "separate": t["separate"]["median"],
              "ratio": ratio(t["one pass"], t["separate"]),
              "cpu_ratio": ratio(t["one pass"], t["separate"], "cpu_runs"),
              "bit_identical": bool(same), "runs": t}
         rows.append(r)
-        print(f"  {n:6d} spheres: one pass {r['one_pass']:5.2f}, separate passes "
+        print(f"  {method:6s} {n:6d} spheres: one pass {r['one_pass']:5.2f}, separate passes "
               f"{r['separate']:5.2f} ns per particle-step, separate / one pass {r['ratio']:.3f} "
               f"(CPU time {r['cpu_ratio']:.3f}); states bit-identical: {same}", flush=True)
     command = " ".join([".venv/bin/python", "bench/settle.py", *sys.argv[1:]])
-    lines = [f"`{command}` on {cpu}, {time.strftime('%Y-%m-%d')}: verlet on the bench-lammps "
+    lines = [f"`{command}` on {cpu}, {time.strftime('%Y-%m-%d')}: the bench-lammps "
              f"workload, medians of {args.repeats} alternating runs each; separate / one pass: "
              "the median of the repeats' ratios (above 1: the one pass is faster), on wall and "
              f"on CPU time. Plan.of turns the one pass on from {SETTLE_MIN_SPHERES} spheres.", "",
-             "| spheres | one pass (ns/ps) | separate passes (ns/ps) | separate / one pass "
-             "| same, CPU time | states bit-identical |", "|---|---|---|---|---|---|"]
-    lines += [f"| {r['spheres']} | {r['one_pass']:.2f} | {r['separate']:.2f} | "
+             "| method | spheres | one pass (ns/ps) | separate passes (ns/ps) "
+             "| separate / one pass | same, CPU time | states bit-identical |",
+             "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['method']} | {r['spheres']} | {r['one_pass']:.2f} | {r['separate']:.2f} | "
               f"{r['ratio']:.3f} | {r['cpu_ratio']:.3f} | {r['bit_identical']} |" for r in rows]
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "settle.md").write_text("\n".join(lines) + "\n")

@@ -22,6 +22,7 @@ import numpy as np
 
 from sawtooth_twin import Simulator
 from sawtooth_twin.engine.kernels.cell_list import build_neighbours
+from sawtooth_twin.engine.kernels.fpenv import FTZ_DAZ, read_mxcsr, write_mxcsr
 from sawtooth_twin.engine.kernels.integrators import correct_all, predict_all
 from sawtooth_twin.engine.kernels.jit import JIT_OPTIONS
 from sawtooth_twin.engine.kernels.pairs import pair_forces
@@ -38,10 +39,11 @@ PARTS = ("predict", "spins", "pairs", "walls", "accelerations", "correct", "fini
 
 
 @lru_cache(maxsize=8)
-def _loops(gear: bool, base: bool, drive: bool, periodic: bool):
-    """numba loops that call one stage K times (inside numba: no call overhead)."""
+def _loops(gear: bool, base: bool, drive: bool, periodic: bool, stacked: bool):
+    """numba loops that call one stage K times (inside numba: no call overhead); ``stacked``:
+    the contact loops read the velocities from a verlet stack, as a verlet settle plan does."""
     opts = {**JIT_OPTIONS, "cache": False}
-    GEAR, BASE, DRIVE, PERIODIC = gear, base, drive, periodic
+    GEAR, BASE, DRIVE, PERIODIC, STACKED = gear, base, drive, periodic, stacked
 
     @numba.njit(**opts)
     def predict(K, tr_f, v_f, inv_dt):
@@ -60,17 +62,18 @@ def _loops(gear: bool, base: bool, drive: bool, periodic: bool):
 
     @numba.njit(**opts)
     def pairs(K, pos, vel, force, pstart, pi, pj, period, d, k_n, gamma_m, inv_d, since, step,
-              ev, nev):
+              ev, nev, accel, inv_dt):
         for _ in range(K):
             pair_forces(pos, vel, force, pstart, pi, pj, period, PERIODIC, d, k_n, gamma_m,
-                        inv_d, True, since, step, ev, nev)
+                        inv_d, True, since, step, ev, nev, STACKED, accel, inv_dt)
 
     @numba.njit(**opts)
     def walls(K, pos, vel, force, w, wstart, wi, witem, radius, k_w, gamma_mw, inv_d, touched,
-              since, last, step, ev, nev):
+              since, last, step, ev, nev, accel, inv_dt):
         for _ in range(K):
             wall_item_forces(pos, vel, force, w, wstart, wi, witem, radius, k_w, gamma_mw,
-                             inv_d, True, touched, since, last, step, ev, nev)
+                             inv_d, True, touched, since, last, step, ev, nev, STACKED, accel,
+                             inv_dt)
 
     @numba.njit(**opts)
     def accel(K, step, spheres, scratch, force0, prm, drive):
@@ -92,9 +95,12 @@ def _loops(gear: bool, base: bool, drive: bool, periodic: bool):
 
     @numba.njit(**opts)
     def settle(K, tr, image, x_f, v_f, force_f, ref_f, stale, prm, step, drive):
+        csr = read_mxcsr()
+        write_mxcsr(csr | FTZ_DAZ)  # as the step kernel runs (gear5's corrector would go subnormal)
         for _ in range(K):
-            settle_spheres(DRIVE, PERIODIC, True, step, tr, image, x_f, v_f, force_f, ref_f,
+            settle_spheres(GEAR, DRIVE, PERIODIC, True, step, tr, image, x_f, v_f, force_f, ref_f,
                            stale, prm, drive)
+        write_mxcsr(csr)
 
     @numba.njit(**opts)
     def rebuild(K, pos, cutoff, period, pairs, w, inv_bin, reach, wstart, wi, witem):
@@ -113,7 +119,8 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     """Seconds per call of each stage on a copy of ``sim``'s current state (best of
     ``repeats`` loops of ``calls`` calls); stages a scene does not have are left out."""
     plan = sim.plan
-    loops = _loops(plan.method == "gear5", plan.base, plan.drive, plan.periodic)
+    stacked = plan.settle and plan.method == "verlet"  # velocities read from the stack
+    loops = _loops(plan.method == "gear5", plan.base, plan.drive, plan.periodic, stacked)
     # the kernel's slot order: the neighbour lists name the spheres by slot
     s, nl, prm = sim.kernel_state, sim.neighbours.copy(), sim.kernel_params
     n = s.trans.shape[1]
@@ -121,6 +128,8 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     tr_f = tr.reshape(tr.shape[0], 2 * n)
     pos = s.trans[0].copy()
     vel = s.trans[1] / sim.dt
+    # the contact loops' velocity source: vel, or the stack's rows r_1, r_2 (accel)
+    v_src, accel = (s.trans[1], s.trans[2]) if stacked else (vel, vel)
     force = np.zeros((n, 2))
     v_f = np.zeros(2 * n)
     acc_f = tr_f[2] / prm.half_dt2  # the current accelerations: stacks stay ordinary
@@ -141,26 +150,26 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     scratch = (fresh.trans[0], vel.copy(), sim.order.to_slots(sim.spins), np.zeros((n, 2)),
                np.zeros((n, 2)))
     force0 = np.zeros((n, 2))  # the contact forces of this state, for accelerations()
-    loops["pairs"](1, pos, vel, force0, nl.pair_start, nl.pair_i, nl.pair_j, prm.period,
+    loops["pairs"](1, pos, v_src, force0, nl.pair_start, nl.pair_i, nl.pair_j, prm.period,
                    prm.diameter, prm.k_n, prm.gamma_m, prm.inv_d, nl.pair_since.copy(), step,
-                   ev_p, nev)
-    loops["walls"](1, pos, vel, force0, walls_arr, nl.wall_start, nl.wall_i, nl.wall_item,
+                   ev_p, nev, accel, prm.inv_dt)
+    loops["walls"](1, pos, v_src, force0, walls_arr, nl.wall_start, nl.wall_i, nl.wall_item,
                    prm.radius, prm.k_w, prm.gamma_mw, prm.inv_d, touched, since.copy(),
-                   last.copy(), step, ev_w, nev)
+                   last.copy(), step, ev_w, nev, accel, prm.inv_dt)
     stale = np.zeros(1, np.bool_)
     alpha_f = np.zeros(2 * n)
     fresh_rot_f = fresh.rot.reshape(fresh.rot.shape[0], 2 * n)
 
     jobs = {
         "predict": lambda k: loops["predict"](k, tr_f, v_f, prm.inv_dt),
-        "pairs": lambda k: loops["pairs"](k, pos, vel, force, nl.pair_start, nl.pair_i,
+        "pairs": lambda k: loops["pairs"](k, pos, v_src, force, nl.pair_start, nl.pair_i,
                                           nl.pair_j, prm.period, prm.diameter, prm.k_n,
                                           prm.gamma_m, prm.inv_d, nl.pair_since, step, ev_p,
-                                          nev),
-        "walls": lambda k: loops["walls"](k, pos, vel, force, walls_arr, nl.wall_start,
+                                          nev, accel, prm.inv_dt),
+        "walls": lambda k: loops["walls"](k, pos, v_src, force, walls_arr, nl.wall_start,
                                           nl.wall_i, nl.wall_item, prm.radius, prm.k_w,
                                           prm.gamma_mw, prm.inv_d, touched, since, last,
-                                          step, ev_w, nev),
+                                          step, ev_w, nev, accel, prm.inv_dt),
         "correct": lambda k: loops["correct"](k, tr_f, acc_f, prm.half_dt2),
         "finish": lambda k: loops["finish"](k, spheres, fresh_rot_f, alpha_f,
                                             nl.ref_positions, stale, prm),
@@ -178,7 +187,7 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
         for name in ("predict", "correct", "finish", "accelerations", "accelerations: copy"):
             del jobs[name]
         m = 2 * n
-        flat = [np.zeros(m) for _ in range(3)]
+        flat = [np.zeros(m) for _ in range(3)]  # x_f, v_f, force_f
         jobs["settle"] = lambda k: loops["settle"](
             k, tr, fresh.image, *flat, nl.ref_positions.reshape(m), stale, prm, step, drive)
     out = {}

@@ -147,8 +147,9 @@ def _markdown(results: list[dict], meta: dict) -> str:
             "variable evaluated every step), nve/sphere (the integration) and enforce2d."]
     if any("profile" in r for r in results):
         keys = ("step", *PARTS, "rest")
-        out += ["", "## Engine's breakdown (ns per particle-step, each stage timed alone on the "
-                "run's states at 4 phases of the drive, best of 5; bench/stages.py)", "",
+        out += ["", "## Engine's breakdown (ns per particle-step; step: the whole kernel over one "
+                "drive period, median of 3; each stage timed alone on the run's states at 4 "
+                "phases of the drive, best of 5; bench/stages.py)", "",
                 "| spheres | method | " + " | ".join(keys) + " | neighbours / sphere | wall items "
                 "/ sphere |", "|---|---|" + "---|" * (len(keys) + 2)]
         for res in results:
@@ -158,8 +159,11 @@ def _markdown(results: list[dict], meta: dict) -> str:
                           f"{prof['wall_items_per_sphere']:.2f}"]
                 out.append(f"| {res['spheres']} | {m} | " + " | ".join(cells) + " |")
         out += ["", "rebuild = one neighbour and wall list build x builds per step; rest = step "
-                "minus the stages (force zeroing, the loop around them, the Python call per "
-                "chunk). The workload has no base friction, so no spins stage."]
+                "minus the stages: force zeroing, the loop around them, the Python call per "
+                "chunk, and what the stages cost more in the running kernel than alone on a "
+                "frozen state (cache contents, contacts that begin and end). settle = the one "
+                "pass of a settle plan (Plan.settle) in place of predict, accelerations, correct "
+                "and finish. The workload has no base friction, so no spins stage."]
     return "\n".join(out) + "\n"
 
 

@@ -178,10 +178,8 @@ def _run_all(args: argparse.Namespace, core: int) -> tuple[list[dict], float]:
             if args.profile:
                 bar.set_description(f"{n} spheres: engine profile")
                 w = Workload(n)
-                # about 2e6 particle-steps per timed repetition, whatever the size
                 res["profile"] = {m: kernel_breakdown(
                     w, m, warmup_steps=_steps(args.warmup, w.dt, 1000),
-                    steps=max(1000, round(2e6 / n / 1000) * 1000),
                     calls=max(100, round(1e6 / n))) for m in METHODS}
             results.append(res)
     return results, time.perf_counter() - t_start

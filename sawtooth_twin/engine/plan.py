@@ -22,7 +22,7 @@ class Plan:
     that saves); resort: re-sort the spheres in space at a neighbour-list rebuild
     (``engine/ordering.py``; off to measure what that saves, and without pairs it does nothing);
     settle: keep the stacks corrected between steps and settle a step and predict the next in
-    one pass (``kernels/step.settle_spheres``): verlet without base friction only, on by
+    one pass (``kernels/step.settle_spheres``): scenes without base friction only, on by
     default from SETTLE_MIN_SPHERES spheres (off to compare with the separate passes).
     """
     method: str
@@ -49,14 +49,13 @@ class Plan:
                    drive=scene.drive is not None,
                    periodic=scene.channel is not None,
                    observe=observe, flush=flush, resort=resort,
-                   settle=(scene.integrator.method == "verlet" and scene.base is None
+                   settle=(scene.base is None
                            and scene.particles.count >= SETTLE_MIN_SPHERES))
 
     def __post_init__(self) -> None:
-        if self.settle and (self.method != "verlet" or self.base):
-            raise ValueError("settle is for verlet without base friction: gear5's one pass "
-                             "was slower than its separate passes, and the base's spins need "
-                             "the predicted stack in place")
+        if self.settle and self.base:
+            raise ValueError("settle is for scenes without base friction: the base's spins "
+                             "need the predicted stack in place")
 
     def variant(self, other: "Plan") -> "Plan":
         """``other``, checked to be this plan with blocks left out (a kernel variant: the same

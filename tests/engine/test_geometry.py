@@ -76,7 +76,8 @@ def _call(pos, vel, force, walls, inv_bin, since, events, n_events):
     wall_item = np.zeros(8 * n, np.int64)
     ok = build_wall_items(pos, walls, inv_bin, REACH, start, wall_i, wall_item)
     wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, R, K, GM, INV_D, True,
-                     np.zeros(n, np.bool_), since, np.zeros((n, 4)), 0, events, n_events)
+                     np.zeros(n, np.bool_), since, np.zeros((n, 4)), 0, events, n_events, False, vel,
+                     0.0)
     return ok
 
 

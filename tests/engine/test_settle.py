@@ -1,6 +1,7 @@
-"""Settle plans (verlet without base friction, from SETTLE_MIN_SPHERES spheres) keep the stacks
-corrected between steps and advance each step in one pass: the numbers must be those of the
-separate passes bit for bit, in any chunking, through wraps, rebuilds and re-sorts."""
+"""Settle plans (scenes without base friction, from SETTLE_MIN_SPHERES spheres, either integrator)
+keep the stacks corrected between steps and advance each step in one pass: the numbers must be
+those of the separate passes bit for bit, in any chunking, through wraps, rebuilds and
+re-sorts."""
 import dataclasses
 
 import numpy as np
@@ -20,9 +21,13 @@ def _record(sim: Simulator) -> dict:
             "builds": sim.neighbours.builds.copy(), "sorts": sim.order.sorts.copy()}
 
 
-def test_one_pass_per_step_gives_the_separate_passes_numbers_bit_for_bit():
+METHODS = pytest.mark.parametrize("method", ["verlet", "gear5"])
+
+
+@METHODS
+def test_one_pass_per_step_gives_the_separate_passes_numbers_bit_for_bit(method):
     # the shared LAMMPS workload: straight periodic corridor, drive, pairs, walls, no base
-    scene = Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES + 44).scene_dict("verlet"))
+    scene = Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES + 44).scene_dict(method))
     plan = Plan.of(scene)
     assert plan.settle  # chosen for this size
     settled = Simulator(scene)
@@ -38,11 +43,12 @@ def test_one_pass_per_step_gives_the_separate_passes_numbers_bit_for_bit():
     assert len(a["pair_events"]) > 100 and len(a["wall_events"]) > 10
 
 
-def test_a_sphere_that_wraps_while_it_touches_a_sawtooth_wall_feels_the_wall_where_it_is():
+@METHODS
+def test_a_sphere_that_wraps_while_it_touches_a_sawtooth_wall_feels_the_wall_where_it_is(method):
     """The one pass counts wraps and wraps after its loop: the wrapped sphere's evaluation
     point must then be taken again, or its wall forces are computed at the old image (in a
     sawtooth channel, where the wall depends on y, that changes the numbers)."""
-    data = Workload(count=20).scene_dict("verlet")  # its contacts, drive and integrator
+    data = Workload(count=20).scene_dict(method)  # its contacts, drive and integrator
     data["channel"] = {"shape": "sawtooth", "cells": 3, "passage_width": 0.016,
                        "depth": 0.0254, "beta_deg": 72.0}
     r = data["particles"]["radius"]
@@ -71,9 +77,10 @@ def test_a_sphere_that_wraps_while_it_touches_a_sawtooth_wall_feels_the_wall_whe
         assert np.array_equal(a[key], b[key]), key
 
 
+@METHODS
 @pytest.mark.parametrize("speed, words", [(np.nan, "NaN"), (30.0, "runaway")])
-def test_the_one_pass_stops_at_the_separate_passes_step_and_sphere(speed, words):
-    scene = Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES + 44).scene_dict("verlet"))
+def test_the_one_pass_stops_at_the_separate_passes_step_and_sphere(method, speed, words):
+    scene = Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES + 44).scene_dict(method))
     errors = []
     for settle in (True, False):
         sim = Simulator(scene, plan=dataclasses.replace(Plan.of(scene), settle=settle))
@@ -85,10 +92,11 @@ def test_the_one_pass_stops_at_the_separate_passes_step_and_sphere(speed, words)
     assert errors[0] == errors[1] and errors[0][0] == 77
 
 
-def test_a_settle_plan_needs_verlet_without_base_friction():
-    with pytest.raises(ValueError, match="verlet without base friction"):
-        Plan("gear5", True, True, False, True, True, True, settle=True)
-    with pytest.raises(ValueError, match="verlet without base friction"):
-        Plan("verlet", True, True, True, True, True, True, settle=True)
-    small = Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES - 1).scene_dict("verlet"))
+@METHODS
+def test_a_settle_plan_needs_a_scene_without_base_friction(method):
+    with pytest.raises(ValueError, match="without base friction"):
+        Plan(method, True, True, True, True, True, True, settle=True)
+    assert Plan(method, True, True, False, True, True, True, settle=True).settle
+    small = Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES - 1).scene_dict(method))
     assert not Plan.of(small).settle
+    assert Plan.of(Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES).scene_dict(method))).settle

@@ -91,8 +91,11 @@ def build_neighbours(pos, cutoff, period, start, pair_i, pair_j, track, since, s
                 continue
             for db in dys:
                 b = cy[i] + db
-                if periodic:
-                    b = (b + ncy) % ncy
+                if periodic:  # wrapped by compares: an integer % is a division (~20 % of a build)
+                    if b < 0:
+                        b += ncy
+                    elif b >= ncy:
+                        b -= ncy
                 elif b < 0 or b >= ncy:
                     continue
                 j = head[a * ncy + b]

@@ -6,22 +6,35 @@ lives in a folder named after a hash of every kernel source: editing any kernel 
 cache. The folder is ``$NUMBA_CACHE_DIR`` if set, else ``~/.cache/sawtooth_twin/numba-<hash>``.
 ``error_model="numpy"`` drops the division checks of the Python error model (zero distances are
 guarded explicitly). Of ``fastmath`` only ``contract`` (fused multiply-add): nothing is
-reassociated, so a run is bit-identical to a rerun on the same machine.
+reassociated, so a run is bit-identical to a rerun on the same machine. Where two loops must
+round one formula alike, its multiplications are written out (``rounding.py``).
 
 numba saves a kernel into its cache by reading the function's index file, picking a free data
 file name and writing the index back, without a lock: two processes saving different kernels
 of one function at once (sweep workers compiling different plans) can both pick the same data
 file, so one plan's key ends up naming another plan's machine code. The save therefore runs
 under an exclusive lock on the index (:func:`_locked_save`).
+
+Vector width and loop versioning (both set here, before numba builds its one target machine at
+the first compile in the process, and for all numba code of the process). LLVM's tuning for
+Intel's AVX-512 cores prefers 256-bit vectors; the integrator passes are branch-free loops over
+flat rows that a side measurement on an Intel Xeon (Emerald Rapids) ran up to twice as fast at
+512 bits, so ``-prefer-256-bit`` turns that preference off. It changes nothing on CPUs without
+it (AVX2-only or AMD cores); a user's ``NUMBA_CPU_FEATURES`` is left as it is. gear5's one pass
+reads and writes ten arrays, more than LLVM's default budget of runtime checks for a vector loop
+allows (16 SCEV assumptions: the loop then stays scalar), so the budget is raised; a check that
+fails runs the scalar loop, so no result depends on it.
 """
 from __future__ import annotations
 
 import fcntl
 import hashlib
 import os
+import platform
 from pathlib import Path
 from typing import Any, Callable
 
+import llvmlite.binding
 import numba
 import numba.core.config
 from numba.core.caching import IndexDataCacheFile
@@ -47,6 +60,12 @@ def _cache_dir() -> str:
 
 if not os.environ.get("NUMBA_CACHE_DIR"):
     numba.core.config.CACHE_DIR = _cache_dir()
+
+if (platform.machine().lower() in ("x86_64", "amd64")
+        and numba.core.config.CPU_FEATURES is None):
+    numba.core.config.CPU_FEATURES = (llvmlite.binding.get_host_cpu_features().flatten()
+                                      + ",-prefer-256-bit")
+llvmlite.binding.set_option("sawtooth_twin", "-vectorize-scev-check-threshold=128")
 
 _unlocked_save = IndexDataCacheFile.save
 

@@ -43,7 +43,8 @@ must have room for one event per listed pair and step, the wall buffer for one p
 call returns EVENTS_FULL at once."""
 
 WorkArrays = namedtuple("WorkArrays", ["scratch", "touched", "positions"])
-WorkArrays.__doc__ = """Work arrays: scratch (4, n, 2) evaluated velocities, spins, forces (then
+WorkArrays.__doc__ = """Work arrays: scratch (4, n, 2) evaluated velocities (unused by verlet's
+settle plans, whose contact loops read them from the stack), spins, forces (then
 accelerations), angular accelerations; touched (n,) bool, all False between calls; positions
 (n, 2) the evaluated positions of settle plans (``step.settle_spheres``; an array of its own:
 as a plane of scratch, next to the forces the pair loop adds into, the kernel ran 24 % slower in

@@ -3,15 +3,17 @@ array."""
 import math
 
 from .contact import hertz_force, minimum_image
+from .integrators import evaluated_velocity
 from .jit import inline_kernel
 
 
 @inline_kernel
 def pair_forces(pos, vel, force, pair_start, pair_i, pair_j, period, periodic, diameter, k_n,
-                gamma_m, inv_d, track, since, step, events, n_events):
+                gamma_m, inv_d, track, since, step, events, n_events, stacked, accel, inv_dt):
     """Add the Hertz forces of all touching listed pairs to ``force`` (n, 2) [N].
 
-    pos, vel: (n, 2) [m], [m/s] at the evaluation point of the step; the pairs are entries 0 to
+    pos, vel: (n, 2) [m], [m/s] at the evaluation point of the step (vel, accel, inv_dt: see
+    :func:`evaluated_velocity`); the pairs are entries 0 to
     pair_start[n] - 1 of pair_i, pair_j (see :func:`cell_list.build_neighbours`), walked as
     one flat list (rows of varying length would cost a mispredicted loop exit per sphere);
     period [m] along y (minimum image when ``periodic``). With ``track``, ``since`` holds each
@@ -38,7 +40,11 @@ def pair_forces(pos, vel, force, pair_start, pair_i, pair_j, period, periodic, d
             nx = dx * inv_r
             ny = dy * inv_r
             overlap = diameter - r
-            rate = -((vel[i, 0] - vel[j, 0]) * nx + (vel[i, 1] - vel[j, 1]) * ny)
+            vx = (evaluated_velocity(stacked, vel, accel, i, 0, inv_dt)
+                  - evaluated_velocity(stacked, vel, accel, j, 0, inv_dt))
+            vy = (evaluated_velocity(stacked, vel, accel, i, 1, inv_dt)
+                  - evaluated_velocity(stacked, vel, accel, j, 1, inv_dt))
+            rate = -(vx * nx + vy * ny)
             f = hertz_force(overlap, rate, k_n, gamma_m, inv_d)
             force[i, 0] += f * nx
             force[i, 1] += f * ny

@@ -9,7 +9,16 @@ import math
 from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
 from .cell_list import build_neighbours
 from .fpenv import FLUSH, FTZ_DAZ, read_mxcsr, write_mxcsr
-from .integrators import correct, correct_all, evaluation_point, predict, predict_all, settled
+from .integrators import (
+    correct,
+    correct_all,
+    evaluation_point,
+    gear_evaluation_point,
+    gear_settled,
+    predict,
+    predict_all,
+    settled,
+)
 from .jit import inline_kernel, kernel
 from .pairs import pair_forces
 from .reorder import resort_spheres
@@ -71,22 +80,26 @@ def accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive):
 
 
 @inline_kernel
-def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, ACCEL, step, spheres, scratch, lists,
-             walls, events, prm, drive):
+def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, ACCEL, STACKED, step, spheres,
+             scratch, lists, walls, events, prm, drive):
     """Accelerations at the evaluation point (x_ev, v_ev, w_ev): force (n, 2), zeroed by the
     caller (fused with its own loops), gets the contact forces, then, with ACCEL,
     :func:`accelerations` makes it the translational acceleration [m/s^2] and alpha (n, 2) the
     angular one [rad/s^2] (without, force keeps the contact forces [N] for
-    :func:`settle_spheres`). w_ev is read for sliding spheres only. The flags are the caller's
-    compile-time constants.
+    :func:`settle_spheres`). With STACKED the velocities come from the corrected verlet stack
+    instead of v_ev (``integrators.evaluated_velocity``). w_ev is read for sliding spheres
+    only. The flags are the caller's compile-time constants.
     spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last) state arrays;
     scratch = (x_ev, v_ev, w_ev, force, alpha); lists = (pair_start, pair_i, pair_j, pair_since,
     wall_start, wall_i, wall_item, touched) (see ``neighbours.NeighbourList``; touched: (n,)
     bool all False); events = (pair_events, n_pair_events, wall_events, n_wall_events).
     Returns (largest overlap [m], its particle)."""
+    tr = spheres[0]
     wall_since = spheres[6]
     wall_last = spheres[7]
     x_ev, v_ev, w_ev, force, alpha = scratch
+    vel = tr[1] if STACKED else v_ev
+    accel = tr[2] if STACKED else v_ev
     pair_start, pair_i, pair_j, pair_since, wall_start, wall_i, wall_item, touched = lists
     pair_events, n_pair_events, wall_events, n_wall_events = events
     period = prm.period if PERIODIC else 0.0
@@ -94,14 +107,14 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, ACCEL, step, spheres,
     worst_i = -1
     if PAIRS:
         worst, worst_i = pair_forces(
-            x_ev, v_ev, force, pair_start, pair_i, pair_j, period, PERIODIC, prm.diameter,
+            x_ev, vel, force, pair_start, pair_i, pair_j, period, PERIODIC, prm.diameter,
             prm.k_n, prm.gamma_m, prm.inv_d, OBSERVE, pair_since, step,
-            pair_events, n_pair_events)
+            pair_events, n_pair_events, STACKED, accel, prm.inv_dt)
     if WALLS:
         o, oi = wall_item_forces(
-            x_ev, v_ev, force, walls, wall_start, wall_i, wall_item, prm.radius, prm.k_w,
+            x_ev, vel, force, walls, wall_start, wall_i, wall_item, prm.radius, prm.k_w,
             prm.gamma_mw, prm.inv_d, OBSERVE, touched, wall_since, wall_last, step,
-            wall_events, n_wall_events)
+            wall_events, n_wall_events, STACKED, accel, prm.inv_dt)
         if o > worst:
             worst = o
             worst_i = oi
@@ -164,39 +177,57 @@ def finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f, ref_pos, s
 
 @inline_kernel
 def stack_rows(tr):
-    """The rows r0, r1, r2 of a verlet stack tr (3, n, 2) as flat 1-D arrays (2n,). Each row
-    is its own reshape: as rows of one reshaped (3, 2n) array, which LLVM treats as one object,
-    a side measurement of settle_spheres' loop ran 70 % slower."""
+    """The rows r0, r1, r2 of a stack tr (K, n, 2) as flat 1-D arrays (2n,). Each row is its
+    own reshape: as rows of one reshaped (K, 2n) array, which LLVM treats as one object, a side
+    measurement of settle_spheres' loop ran 70 % slower."""
     m = 2 * tr.shape[1]
     return tr[0].reshape(m), tr[1].reshape(m), tr[2].reshape(m)
 
 
 @inline_kernel
-def evaluation_points(tr, x_f, v_f, force_f, inv_dt):
-    """Write verlet's evaluation point of the corrected stack tr (3, n, 2) to x_f [m] and v_f
-    [m/s] (2n,) without changing the stack, and zero force_f (2n,)."""
-    r0, r1, r2 = stack_rows(tr)
-    for j in range(x_f.shape[0]):
-        x_f[j], v_f[j] = evaluation_point(r0[j], r1[j], r2[j], inv_dt)
-        force_f[j] = 0.0
+def gear_rows(tr):
+    """The rows r3, r4, r5 of a gear5 stack tr (6, n, 2) as flat 1-D arrays (see
+    :func:`stack_rows`)."""
+    m = 2 * tr.shape[1]
+    return tr[3].reshape(m), tr[4].reshape(m), tr[5].reshape(m)
 
 
 @inline_kernel
-def settle_spheres(DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, ref_f, stale,
-                   prm, drive):
-    """One pass over the spheres of a verlet scene without base friction, whose stacks stay
-    corrected between steps: turn the contact forces in force_f (2n,) [N] and the drive into
-    accelerations, advance the stack tr (3, n, 2) by the step (``integrators.settled``), do
-    :func:`finish_step`'s checks, then write the next step's evaluation point to x_f [m] and
-    v_f [m/s] (2n,) and zero force_f (:func:`evaluation_points`). ref_f (2n,): the positions
+def evaluation_points(GEAR, tr, x_f, v_f, force_f, inv_dt):
+    """Write the evaluation point of the corrected stack tr (K, n, 2) to x_f [m] and, for
+    gear5, v_f [m/s] (2n,) without changing the stack (a verlet settle plan reads its
+    velocities from the stack), and zero force_f (2n,)."""
+    r0, r1, r2 = stack_rows(tr)
+    if GEAR:
+        r3, r4, r5 = gear_rows(tr)
+        for j in range(x_f.shape[0]):
+            x_f[j], v_f[j] = gear_evaluation_point(r0[j], r1[j], r2[j], r3[j], r4[j], r5[j],
+                                                   inv_dt)
+            force_f[j] = 0.0
+    else:
+        for j in range(x_f.shape[0]):
+            x_f[j] = evaluation_point(r0[j], r1[j], r2[j], inv_dt)[0]
+            force_f[j] = 0.0
+
+
+@inline_kernel
+def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, ref_f,
+                   stale, prm, drive):
+    """One pass over the spheres of a scene without base friction, whose stacks stay corrected
+    between steps: turn the contact forces in force_f (2n,) [N] and the drive into
+    accelerations, advance the stack tr (K, n, 2) by the step (``integrators.settled``,
+    ``gear_settled``), do :func:`finish_step`'s checks, then write the next step's evaluation
+    point to x_f [m] and, for gear5, v_f [m/s] (2n,) (verlet's velocities are read from its
+    stack: ``integrators.evaluated_velocity``), and zero force_f. ref_f (2n,): the positions
     [m] at the last list build. The numbers are those of the separate passes bit for bit; one
     pass streams the arrays through the cache once instead of five times. So that LLVM
     vectorises the loop, it has no branch (the checks count; a periodic wrap, rare, is done
     after it) and reads nothing it has written (the values the checks and the evaluation point
     need stay in registers: in a vectorised loop a load of a value just stored became a gather
-    that waited for the store). Returns -1, or the first sphere whose speed is NaN or above
-    the runaway bound."""
+    that waited for the store). Returns -1, or the first sphere whose speed is NaN or above the
+    runaway bound."""
     r0, r1, r2 = stack_rows(tr)
+    r3, r4, r5 = gear_rows(tr) if GEAR else (r2, r2, r2)
     period = prm.period if PERIODIC else 0.0
     drive_fx = drive_force(DRIVE, step, prm, drive)
     n = image.shape[0]
@@ -209,12 +240,33 @@ def settle_spheres(DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, r
         fx = force_f[ix]
         if DRIVE:
             fx += drive_fx
-        x0, x1, x2 = settled(r0[ix], r1[ix], r2[ix], fx * prm.inv_m, prm.half_dt2)
-        y0, y1, y2 = settled(r0[iy], r1[iy], r2[iy], force_f[iy] * prm.inv_m, prm.half_dt2)
+        ax = fx * prm.inv_m
+        ay = force_f[iy] * prm.inv_m
+        if GEAR:
+            x0, x1, x2, x3, x4, x5 = gear_settled(r0[ix], r1[ix], r2[ix], r3[ix], r4[ix],
+                                                  r5[ix], ax, prm.half_dt2)
+            y0, y1, y2, y3, y4, y5 = gear_settled(r0[iy], r1[iy], r2[iy], r3[iy], r4[iy],
+                                                  r5[iy], ay, prm.half_dt2)
+            r3[ix] = x3
+            r4[ix] = x4
+            r5[ix] = x5
+            r3[iy] = y3
+            r4[iy] = y4
+            r5[iy] = y5
+            x_f[ix], v_f[ix] = gear_evaluation_point(x0, x1, x2, x3, x4, x5, prm.inv_dt)
+            x_f[iy], v_f[iy] = gear_evaluation_point(y0, y1, y2, y3, y4, y5, prm.inv_dt)
+        else:
+            # verlet does not correct positions: the settled r_0 is the evaluation point's x
+            x0 = evaluation_point(r0[ix], r1[ix], r2[ix], prm.inv_dt)[0]
+            y0 = evaluation_point(r0[iy], r1[iy], r2[iy], prm.inv_dt)[0]
+            x1, x2 = settled(r1[ix], r2[ix], ax, prm.half_dt2)
+            y1, y2 = settled(r1[iy], r2[iy], ay, prm.half_dt2)
+            x_f[ix] = evaluation_point(x0, x1, x2, prm.inv_dt)[0]
+            x_f[iy] = evaluation_point(y0, y1, y2, prm.inv_dt)[0]
         r0[ix] = x0
+        r0[iy] = y0
         r1[ix] = x1
         r2[ix] = x2
-        r0[iy] = y0
         r1[iy] = y1
         r2[iy] = y2
         fast += not x1 * x1 + y1 * y1 <= prm.vmax_dt2
@@ -224,8 +276,6 @@ def settle_spheres(DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, r
             dx = x0 - ref_f[ix]
             dy = y0 - ref_f[iy]
             moved += dx * dx + dy * dy > prm.half_skin2
-        x_f[ix], v_f[ix] = evaluation_point(x0, x1, x2, prm.inv_dt)
-        x_f[iy], v_f[iy] = evaluation_point(y0, y1, y2, prm.inv_dt)
         force_f[ix] = 0.0
         force_f[iy] = 0.0
     if PERIODIC and wraps:
@@ -239,7 +289,11 @@ def settle_spheres(DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, r
                 image[i] -= 1
             else:
                 continue
-            x_f[iy], v_f[iy] = evaluation_point(r0[iy], r1[iy], r2[iy], prm.inv_dt)
+            if GEAR:
+                x_f[iy], v_f[iy] = gear_evaluation_point(r0[iy], r1[iy], r2[iy], r3[iy], r4[iy],
+                                                         r5[iy], prm.inv_dt)
+            else:
+                x_f[iy] = evaluation_point(r0[iy], r1[iy], r2[iy], prm.inv_dt)[0]
     if moved or wraps:  # a wrapped sphere's wall list names its old image's walls
         stale[0] = True
     if fast:
@@ -310,6 +364,8 @@ def make_step_kernel(plan, *, cache=True):
     LISTS = PAIRS or WALLS  # neighbour structures with the skin rebuild rule
     RESORT = plan.resort and PAIRS  # spatial re-sort at a rebuild (engine/ordering.py)
     SETTLE = plan.settle  # stacks corrected between steps, one pass per step (settle_spheres)
+    # a verlet settle plan writes no velocities: the contact loops read them from the stack
+    STACKED = SETTLE and not GEAR
 
     @kernel(cache=cache)
     def run_steps(nsteps, step0, state, neighbours, order, walls, buffers, workspace, sample_every,
@@ -369,8 +425,8 @@ def make_step_kernel(plan, *, cache=True):
                 v_f[j] = tr_f[1, j] * prm.inv_dt
                 w_f[j] = rot_f[1, j] * prm.inv_dt
                 force_f[j] = 0.0
-            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, True, step0,
-                                      spheres, work, lists, walls, events, prm, drive)
+            worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, True, False,
+                                      step0, spheres, work, lists, walls, events, prm, drive)
             for j in range(m):
                 tr_f[2, j] = prm.half_dt2 * force_f[j]
                 if BASE:
@@ -378,25 +434,28 @@ def make_step_kernel(plan, *, cache=True):
             if worst > prm.max_overlap:
                 return OVERLAP, 0, worst_i, worst
             return DONE, 0, -1, 0.0
+        status, done, particle, value = DONE, nsteps, -1, 0.0
+        fresh = True  # a settle plan's evaluation point is to be taken from the stack
         for s in range(nsteps):
             step = step0 + s + 1  # the step that ends at time step * dt
             if n_samples[0] >= samples.shape[0]:
-                return EVENTS_FULL, s, -1, 0.0
+                status, done = EVENTS_FULL, s
+                break
             if OBSERVE:
-                if PAIRS and pair_events.shape[0] - n_pair_events[0] < pair_j.shape[0]:
-                    return EVENTS_FULL, s, -1, 0.0
-                if WALLS and wall_events.shape[0] - n_wall_events[0] < n:
-                    return EVENTS_FULL, s, -1, 0.0
-            resorted = False
+                if ((PAIRS and pair_events.shape[0] - n_pair_events[0] < pair_j.shape[0])
+                        or (WALLS and wall_events.shape[0] - n_wall_events[0] < n)):
+                    status, done = EVENTS_FULL, s
+                    break
             if LISTS and stale[0]:
                 if RESORT and step - last_sort[0] >= prm.resort_steps:
                     resort_spheres(spheres, ids, prm.cutoff, period, pairs, events)
                     last_sort[0] = step
                     sorts[0] += 1
-                    resorted = True
+                    fresh = True  # the positions array is in the old order
                 if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, period, prm, pairs, walls,
                                      wall_list, ref_pos):
-                    return NEIGHBOURS_FULL, s, -1, 0.0
+                    status, done = NEIGHBOURS_FULL, s
+                    break
                 stale[0] = False
                 builds[0] += 1
 
@@ -406,28 +465,30 @@ def make_step_kernel(plan, *, cache=True):
                     force_f[j] = 0.0
                 if BASE:
                     predict_spins(GEAR, rolling, rot_f, w_f, prm.inv_dt)
-            elif s == 0 or resorted:
-                # the previous settle_spheres wrote this step's evaluation point, unless the
-                # step is a call's first or the spheres were re-sorted since
-                evaluation_points(tr, x_f, v_f, force_f, prm.inv_dt)
+            elif fresh:
+                evaluation_points(GEAR, tr, x_f, v_f, force_f, prm.inv_dt)
+                fresh = False
             worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, not SETTLE,
-                                      step, spheres, work, lists, walls, events, prm, drive)
+                                      STACKED, step, spheres, work, lists, walls, events, prm,
+                                      drive)
             if worst > prm.max_overlap:
-                return OVERLAP, s, worst_i, worst
+                status, done, particle, value = OVERLAP, s, worst_i, worst
+                break
             if SETTLE:
-                bad = settle_spheres(DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f,
-                                     ref_f, stale, prm, drive)
+                bad = settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f,
+                                     force_f, ref_f, stale, prm, drive)
             else:
                 correct_all(GEAR, tr_f, force_f, prm.half_dt2)
                 bad = finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f,
                                   ref_pos, stale, prm)
             if bad >= 0:
                 status, value = speed_status(tr, bad, prm.inv_dt)
-                return status, s, bad, value
+                done, particle = s, bad
+                break
             if step % sample_every == 0:
                 write_sample(tr, image, period, prm.mass, prm.inv_dt, step, prm.dt, samples,
                              n_samples)
-        return DONE, nsteps, -1, 0.0
+        return status, done, particle, value
 
     if not (plan.flush and FLUSH):
         return run_steps

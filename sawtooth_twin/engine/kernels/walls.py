@@ -4,6 +4,7 @@ import math
 from collections import namedtuple
 
 from .contact import hertz_force
+from .integrators import evaluated_velocity
 from .jit import inline_kernel
 
 WallArrays = namedtuple("WallArrays", [
@@ -69,7 +70,8 @@ def build_wall_items(pos, walls, inv_bin, reach, start, wall_i, wall_item):
 
 @inline_kernel
 def wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k_n, gamma_m,
-                     inv_d, track, touched, wall_since, wall_last, step, events, n_events):
+                     inv_d, track, touched, wall_since, wall_last, step, events, n_events,
+                     stacked, accel, inv_dt):
     """Add the wall forces to ``force`` (n, 2) [N], walking the flat wall list
     (:func:`build_wall_items`: entries 0 to start[n] - 1) as one loop.
 
@@ -82,7 +84,8 @@ def wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k
     contact is written to ``events`` (cap, 7) as (i, first step in contact, first step apart,
     vx, vy, item of the largest overlap in the last step in contact, item of the second-largest
     one, equal to the former when only one item overlapped); items as in
-    :func:`build_wall_items`. Returns (largest overlap [m], its particle).
+    :func:`build_wall_items`. vel, accel, inv_dt, stacked: the velocities at the evaluation
+    point (``integrators.evaluated_velocity``). Returns (largest overlap [m], its particle).
     """
     n = pos.shape[0]
     r2 = radius * radius
@@ -121,7 +124,9 @@ def wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k
             nx = rx * inv_dist
             ny = ry * inv_dist
         overlap = radius - dist
-        f = hertz_force(overlap, -(vel[i, 0] * nx + vel[i, 1] * ny), k_n, gamma_m, inv_d)
+        vx = evaluated_velocity(stacked, vel, accel, i, 0, inv_dt)
+        vy = evaluated_velocity(stacked, vel, accel, i, 1, inv_dt)
+        f = hertz_force(overlap, -(vx * nx + vy * ny), k_n, gamma_m, inv_d)
         force[i, 0] += f * nx
         force[i, 1] += f * ny
         if track:
@@ -160,8 +165,10 @@ def wall_item_forces(pos, vel, force, walls, start, wall_i, wall_item, radius, k
                             events[k, 0] = i
                             events[k, 1] = wall_since[i]
                             events[k, 2] = step
-                            events[k, 3] = vel[i, 0]
-                            events[k, 4] = vel[i, 1]
+                            events[k, 3] = evaluated_velocity(stacked, vel, accel, i, 0,
+                                                              inv_dt)
+                            events[k, 4] = evaluated_velocity(stacked, vel, accel, i, 1,
+                                                              inv_dt)
                             events[k, 5] = wall_last[i, 1]
                             events[k, 6] = wall_last[i, 3]
                             n_events[0] = k + 1
