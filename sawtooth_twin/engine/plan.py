@@ -5,9 +5,10 @@ from dataclasses import dataclass
 
 from .scene import Scene
 
-# Fewest spheres for a settle plan: below, the data stays in the L1 cache and the one pass
-# gains nothing over the separate passes (bench/settle.py on an Intel Xeon: 0.99x on 126
-# spheres, 1.13x on 500, 1.29x on 2,000, 1.21x on 10,000).
+# Fewest spheres for a settle plan: below, the data stays in the L1 cache and gear5's one pass
+# is slower than its separate passes (bench/settle.py on an Intel Xeon, separate / one pass:
+# gear5 0.94x on 126 spheres, 1.21x on 500, 1.35x on 2,000, 1.38x on 10,000; verlet 1.16x,
+# 1.26x, 1.33x, 1.25x).
 SETTLE_MIN_SPHERES = 256
 
 
