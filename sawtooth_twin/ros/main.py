@@ -7,8 +7,9 @@ status 0. rclpy's own handlers are not installed (``SignalHandlerOptions.NO``): 
 context down from another thread while a timer callback may be publishing, which fails with
 "publisher's context is invalid", and every later log line with "Failed to publish log message
 to rosout". Here a signal only sets a flag; the spin loop, in the main thread, stops between
-two callbacks, then the node is destroyed (the twin stops its timers and closes its recording,
-logging it) while the context is still valid, and only then is rclpy shut down. A signal that
+two callbacks, then the node is closed (the twin stops its timers and closes its recording,
+logging it), given ROSOUT_LINGER for its last log lines to leave, and destroyed while the
+context is still valid, and only then is rclpy shut down. A signal that
 arrives before the node is spinning (while the scene is built) interrupts at once; one that
 arrives while shutting down is ignored (that takes milliseconds).
 """
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import signal
 import sys
+import time
 from contextlib import contextmanager
 from typing import Callable, Iterator
 
@@ -25,6 +27,11 @@ from rclpy.signals import SignalHandlerOptions
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 POLL = 0.1  # [s wall] longest wait of the spin loop, so a signal is seen this soon
+# [s wall] between a program's last log line and destroying its node: a line logged just
+# before the node (and its /rosout writer) is destroyed was lost once under load, never to
+# reach /rosout (tests/ros/test_rigs.py, SIGTERM to a rig), as if the middleware had not sent
+# it yet when its writer went away
+ROSOUT_LINGER = 0.5
 
 
 class StopRequest:
@@ -96,6 +103,10 @@ def run(program: str, make_node: Callable[[], rclpy.node.Node], *,
         if executor is not None:
             executor.shutdown()
         if node is not None:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()  # its last log lines (the recording closed) ...
+            time.sleep(ROSOUT_LINGER)  # ... leave before the node's rosout writer goes
             node.destroy_node()
         rclpy.try_shutdown()
         for s, handler in previous.items():

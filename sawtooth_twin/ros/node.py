@@ -278,14 +278,20 @@ class TwinNode(Node):
             self.get_logger().info(f"recording closed: {self.recorder.path} "
                                    f"({self.recorder.message_count} messages)")
 
-    def destroy_node(self) -> None:
-        """Stop the timers, close the recording (logging it), then destroy the node: in this
-        order, so that nothing publishes into a context that is going away."""
+    def close(self) -> None:
+        """Stop the timers, close the recording (logging it) and the live stream; the node
+        stays alive (its last log lines can still reach /rosout). Closing twice does nothing
+        more."""
         for timer in (getattr(self, "_timer", None), getattr(self, "_heartbeat", None)):
             if timer is not None:
                 timer.cancel()
         self.close_recording()
         self.close_live()
+
+    def destroy_node(self) -> None:
+        """:meth:`close`, then destroy the node: in this order, so that nothing publishes into
+        a context that is going away."""
+        self.close()
         super().destroy_node()
 
     # ------------------------------------------------------------------ publishing

@@ -12,9 +12,10 @@ def pair_forces(pos, vel, force, pair_start, pair_i, pair_j, period, periodic, d
                 gamma_m, inv_d, track, since, step, events, n_events, stacked, accel, inv_dt):
     """Add the Hertz forces of all touching listed pairs to ``force`` (n, 2) [N].
 
-    pos, vel: (n, 2) [m], [m/s] at the evaluation point of the step (vel, accel, inv_dt: see
-    :func:`evaluated_velocity`); the pairs are entries 0 to
-    pair_start[n] - 1 of pair_i, pair_j (see :func:`cell_list.build_neighbours`), walked as
+    pos, vel: (n, 2) [m], [m/s] at the evaluation point of the step (with ``stacked``, vel and
+    accel are a verlet stack's rows r_1, r_2 and inv_dt = 1/dt [1/s]: see
+    ``integrators.evaluated_velocity``); the pairs are entries 0 to pair_start[n] - 1 of
+    pair_i, pair_j (see :func:`cell_list.build_neighbours`), walked as
     one flat list (rows of varying length would cost a mispredicted loop exit per sphere);
     period [m] along y (minimum image when ``periodic``). With ``track``, ``since`` holds each
     pair's contact start step (-1: apart), and a contact that ends is written to ``events``
