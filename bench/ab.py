@@ -3,10 +3,15 @@ phase, as the cost of a step follows the phase), which goes first alternating, o
 CPU time (the machine is shared and noisy: compare ratios measured in one run, take medians)."""
 from __future__ import annotations
 
+import json
 import statistics
+import sys
 import time
+from pathlib import Path
 
 from sawtooth_twin import Simulator
+
+OUT = Path(__file__).resolve().parent.parent / "docs" / "benchmarks"
 
 
 def alternate(sims: dict[str, Simulator], steps: int, repeats: int) -> dict[str, dict]:
@@ -32,3 +37,19 @@ def alternate(sims: dict[str, Simulator], steps: int, repeats: int) -> dict[str,
 def ratio(a: dict, b: dict, key: str = "runs") -> float:
     """Median over the repeats of b's time / a's time (above 1: a is faster)."""
     return statistics.median(y / x for x, y in zip(a[key], b[key]))
+
+
+def command_line() -> str:
+    """The command that is running, as the report quotes it (``.venv/bin/python bench/...``)."""
+    script = Path(sys.argv[0]).resolve().relative_to(OUT.parent.parent)
+    return " ".join([".venv/bin/python", str(script), *sys.argv[1:]])
+
+
+def save_report(stem: str, lines: list[str], *, cpu: str, command: str, rows: list) -> None:
+    """Write the table ``lines`` to docs/benchmarks/<stem>.md and the rows, with the CPU and
+    the command, to <stem>.json."""
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / f"{stem}.md").write_text("\n".join(lines) + "\n")
+    (OUT / f"{stem}.json").write_text(json.dumps({"cpu": cpu, "command": command,
+                                                  "rows": rows}, indent=1))
+    print(f"wrote {OUT}/{stem}.md, .json")

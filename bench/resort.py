@@ -17,7 +17,6 @@ shared and noisy). Prints the CPU model; writes docs/benchmarks/resort.{md,json}
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -27,7 +26,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bench.ab import alternate, ratio  # noqa: E402
+from bench.ab import alternate, command_line, ratio, save_report  # noqa: E402
 from bench.cpu import cpu_model  # noqa: E402
 from bench.engine_speed import standard  # noqa: E402
 from bench.lammps.workload import Workload  # noqa: E402
@@ -35,8 +34,6 @@ from sawtooth_twin import Scene, Simulator  # noqa: E402
 from sawtooth_twin.engine.kernels.cell_list import build_neighbours  # noqa: E402
 from sawtooth_twin.engine.kernels.reorder import resort_spheres  # noqa: E402
 from sawtooth_twin.engine.state import State  # noqa: E402
-
-OUT = ROOT / "docs" / "benchmarks"
 
 
 def renumbered(state: State, new_to_old: np.ndarray) -> State:
@@ -136,7 +133,7 @@ def main() -> None:
                       f"{r['sorts']} re-sorts in {r['builds']} builds; one re-sort "
                       f"{r['resort_ns_per_sphere']:.0f}, one pair build "
                       f"{r['build_ns_per_sphere']:.0f} ns per sphere)", flush=True)
-    command = " ".join([".venv/bin/python", "bench/resort.py", *sys.argv[1:]])
+    command = command_line()
     lines = [f"`{command}` on {cpu}, {time.strftime('%Y-%m-%d')}: medians of "
              f"{args.repeats} alternating runs each; off/on: the median of the repeats' ratios, "
              "on wall and on CPU time; a re-sort and a pair-list build timed alone.", "",
@@ -149,11 +146,7 @@ def main() -> None:
               f"{r['slot_gap_on']:g} / {r['slot_gap_off']:g} | {r['sorts']} / {r['builds']} | "
               f"{r['resort_ns_per_sphere']:.0f}, {r['build_ns_per_sphere']:.0f} |"
               for r in rows]
-    OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / "resort.md").write_text("\n".join(lines) + "\n")
-    (OUT / "resort.json").write_text(json.dumps({"cpu": cpu, "command": command,
-                                                 "rows": rows}, indent=1))
-    print(f"wrote {OUT}/resort.md, .json")
+    save_report("resort", lines, cpu=cpu, command=command, rows=rows)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import sys
 import time
 from pathlib import Path
@@ -26,13 +25,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bench.ab import alternate, ratio  # noqa: E402
+from bench.ab import alternate, command_line, ratio, save_report  # noqa: E402
 from bench.cpu import cpu_model  # noqa: E402
 from bench.lammps.workload import Workload  # noqa: E402
 from sawtooth_twin import Scene, Simulator  # noqa: E402
 from sawtooth_twin.engine.plan import SETTLE_MIN_SPHERES, Plan  # noqa: E402
-
-OUT = ROOT / "docs" / "benchmarks"
 
 
 def main() -> None:
@@ -67,7 +64,7 @@ def main() -> None:
         print(f"  {method:6s} {n:6d} spheres: one pass {r['one_pass']:5.2f}, separate passes "
               f"{r['separate']:5.2f} ns per particle-step, separate / one pass {r['ratio']:.3f} "
               f"(CPU time {r['cpu_ratio']:.3f}); states bit-identical: {same}", flush=True)
-    command = " ".join([".venv/bin/python", "bench/settle.py", *sys.argv[1:]])
+    command = command_line()
     lines = [f"`{command}` on {cpu}, {time.strftime('%Y-%m-%d')}: the bench-lammps "
              f"workload, medians of {args.repeats} alternating runs each; separate / one pass: "
              "the median of the repeats' ratios (above 1: the one pass is faster), on wall and "
@@ -77,11 +74,7 @@ def main() -> None:
              "|---|---|---|---|---|---|---|"]
     lines += [f"| {r['method']} | {r['spheres']} | {r['one_pass']:.2f} | {r['separate']:.2f} | "
               f"{r['ratio']:.3f} | {r['cpu_ratio']:.3f} | {r['bit_identical']} |" for r in rows]
-    OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / "settle.md").write_text("\n".join(lines) + "\n")
-    (OUT / "settle.json").write_text(json.dumps({"cpu": cpu, "command": command,
-                                                 "rows": rows}, indent=1))
-    print(f"wrote {OUT}/settle.md, .json")
+    save_report("settle", lines, cpu=cpu, command=command, rows=rows)
 
 
 if __name__ == "__main__":

@@ -8,7 +8,8 @@ correct (translation stacks), finish (spin correction, speed guards, periodic wr
 settle (a settle plan's one pass in place of predict, accelerations, correct and finish:
 ``kernels/step.settle_spheres``), rebuild (one list build times the builds per step). The
 whole step is timed by ``sim.run``; 'rest' is what the stages leave of it (force zeroing, the
-loop around them, samples, the Python call per chunk). The minimum of the repetitions is kept: other processes only ever add time.
+loop around them, samples, the Python call per chunk). The minimum of the repetitions is kept:
+other processes only ever add time.
 Stages that mutate what they read (accelerations scales the forces, finish corrects the spin
 stacks) run on state that is copied back before each repetition.
 """
@@ -119,7 +120,7 @@ def stage_seconds(sim: Simulator, *, calls: int, repeats: int) -> dict[str, floa
     """Seconds per call of each stage on a copy of ``sim``'s current state (best of
     ``repeats`` loops of ``calls`` calls); stages a scene does not have are left out."""
     plan = sim.plan
-    stacked = plan.settle and plan.method == "verlet"  # velocities read from the stack
+    stacked = plan.stacked_velocities
     loops = _loops(plan.method == "gear5", plan.base, plan.drive, plan.periodic, stacked)
     # the kernel's slot order: the neighbour lists name the spheres by slot
     s, nl, prm = sim.kernel_state, sim.neighbours.copy(), sim.kernel_params

@@ -58,6 +58,12 @@ class Plan:
             raise ValueError("settle is for scenes without base friction: the base's spins "
                              "need the predicted stack in place")
 
+    @property
+    def stacked_velocities(self) -> bool:
+        """True for verlet's settle plans, which write no velocity array: their contact loops
+        read the velocities from the corrected stack (``integrators.evaluated_velocity``)."""
+        return self.settle and self.method == "verlet"
+
     def variant(self, other: "Plan") -> "Plan":
         """``other``, checked to be this plan with blocks left out (a kernel variant: the same
         scene run without a term); observe, flush, resort and settle are free. ValueError if

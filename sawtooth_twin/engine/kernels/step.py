@@ -193,21 +193,26 @@ def gear_rows(tr):
 
 
 @inline_kernel
+def write_evaluation_point(GEAR, x_f, v_f, j, a0, a1, a2, a3, a4, a5, inv_dt):
+    """Write the evaluation point of the corrected column (a0 .. a5) to x_f[j] [m] and, for
+    gear5, v_f[j] [m/s] (verlet reads only a0 .. a2, and its settle plan reads the velocities
+    from the stack)."""
+    if GEAR:
+        x_f[j], v_f[j] = gear_evaluation_point(a0, a1, a2, a3, a4, a5, inv_dt)
+    else:
+        x_f[j] = evaluation_point(a0, a1, a2, inv_dt)[0]
+
+
+@inline_kernel
 def evaluation_points(GEAR, tr, x_f, v_f, force_f, inv_dt):
     """Write the evaluation point of the corrected stack tr (K, n, 2) to x_f [m] and, for
-    gear5, v_f [m/s] (2n,) without changing the stack (a verlet settle plan reads its
-    velocities from the stack), and zero force_f (2n,)."""
+    gear5, v_f [m/s] (2n,) without changing the stack, and zero force_f (2n,)."""
     r0, r1, r2 = stack_rows(tr)
-    if GEAR:
-        r3, r4, r5 = gear_rows(tr)
-        for j in range(x_f.shape[0]):
-            x_f[j], v_f[j] = gear_evaluation_point(r0[j], r1[j], r2[j], r3[j], r4[j], r5[j],
-                                                   inv_dt)
-            force_f[j] = 0.0
-    else:
-        for j in range(x_f.shape[0]):
-            x_f[j] = evaluation_point(r0[j], r1[j], r2[j], inv_dt)[0]
-            force_f[j] = 0.0
+    r3, r4, r5 = gear_rows(tr) if GEAR else (r2, r2, r2)
+    for j in range(x_f.shape[0]):
+        write_evaluation_point(GEAR, x_f, v_f, j, r0[j], r1[j], r2[j], r3[j], r4[j], r5[j],
+                               inv_dt)
+        force_f[j] = 0.0
 
 
 @inline_kernel
@@ -253,16 +258,15 @@ def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, forc
             r3[iy] = y3
             r4[iy] = y4
             r5[iy] = y5
-            x_f[ix], v_f[ix] = gear_evaluation_point(x0, x1, x2, x3, x4, x5, prm.inv_dt)
-            x_f[iy], v_f[iy] = gear_evaluation_point(y0, y1, y2, y3, y4, y5, prm.inv_dt)
         else:
             # verlet does not correct positions: the settled r_0 is the evaluation point's x
             x0 = evaluation_point(r0[ix], r1[ix], r2[ix], prm.inv_dt)[0]
             y0 = evaluation_point(r0[iy], r1[iy], r2[iy], prm.inv_dt)[0]
             x1, x2 = settled(r1[ix], r2[ix], ax, prm.half_dt2)
             y1, y2 = settled(r1[iy], r2[iy], ay, prm.half_dt2)
-            x_f[ix] = evaluation_point(x0, x1, x2, prm.inv_dt)[0]
-            x_f[iy] = evaluation_point(y0, y1, y2, prm.inv_dt)[0]
+            x3 = x4 = x5 = y3 = y4 = y5 = 0.0  # no such rows
+        write_evaluation_point(GEAR, x_f, v_f, ix, x0, x1, x2, x3, x4, x5, prm.inv_dt)
+        write_evaluation_point(GEAR, x_f, v_f, iy, y0, y1, y2, y3, y4, y5, prm.inv_dt)
         r0[ix] = x0
         r0[iy] = y0
         r1[ix] = x1
@@ -289,11 +293,8 @@ def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, forc
                 image[i] -= 1
             else:
                 continue
-            if GEAR:
-                x_f[iy], v_f[iy] = gear_evaluation_point(r0[iy], r1[iy], r2[iy], r3[iy], r4[iy],
-                                                         r5[iy], prm.inv_dt)
-            else:
-                x_f[iy] = evaluation_point(r0[iy], r1[iy], r2[iy], prm.inv_dt)[0]
+            write_evaluation_point(GEAR, x_f, v_f, iy, r0[iy], r1[iy], r2[iy], r3[iy], r4[iy],
+                                   r5[iy], prm.inv_dt)
     if moved or wraps:  # a wrapped sphere's wall list names its old image's walls
         stale[0] = True
     if fast:
@@ -364,8 +365,7 @@ def make_step_kernel(plan, *, cache=True):
     LISTS = PAIRS or WALLS  # neighbour structures with the skin rebuild rule
     RESORT = plan.resort and PAIRS  # spatial re-sort at a rebuild (engine/ordering.py)
     SETTLE = plan.settle  # stacks corrected between steps, one pass per step (settle_spheres)
-    # a verlet settle plan writes no velocities: the contact loops read them from the stack
-    STACKED = SETTLE and not GEAR
+    STACKED = plan.stacked_velocities  # the contact loops read the velocities from the stack
 
     @kernel(cache=cache)
     def run_steps(nsteps, step0, state, neighbours, order, walls, buffers, workspace, sample_every,
@@ -434,18 +434,15 @@ def make_step_kernel(plan, *, cache=True):
             if worst > prm.max_overlap:
                 return OVERLAP, 0, worst_i, worst
             return DONE, 0, -1, 0.0
-        status, done, particle, value = DONE, nsteps, -1, 0.0
         fresh = True  # a settle plan's evaluation point is to be taken from the stack
         for s in range(nsteps):
             step = step0 + s + 1  # the step that ends at time step * dt
             if n_samples[0] >= samples.shape[0]:
-                status, done = EVENTS_FULL, s
-                break
+                return EVENTS_FULL, s, -1, 0.0
             if OBSERVE:
                 if ((PAIRS and pair_events.shape[0] - n_pair_events[0] < pair_j.shape[0])
                         or (WALLS and wall_events.shape[0] - n_wall_events[0] < n)):
-                    status, done = EVENTS_FULL, s
-                    break
+                    return EVENTS_FULL, s, -1, 0.0
             if LISTS and stale[0]:
                 if RESORT and step - last_sort[0] >= prm.resort_steps:
                     resort_spheres(spheres, ids, prm.cutoff, period, pairs, events)
@@ -454,8 +451,7 @@ def make_step_kernel(plan, *, cache=True):
                     fresh = True  # the positions array is in the old order
                 if not rebuild_lists(PAIRS, WALLS, OBSERVE, tr, period, prm, pairs, walls,
                                      wall_list, ref_pos):
-                    status, done = NEIGHBOURS_FULL, s
-                    break
+                    return NEIGHBOURS_FULL, s, -1, 0.0
                 stale[0] = False
                 builds[0] += 1
 
@@ -472,8 +468,7 @@ def make_step_kernel(plan, *, cache=True):
                                       STACKED, step, spheres, work, lists, walls, events, prm,
                                       drive)
             if worst > prm.max_overlap:
-                status, done, particle, value = OVERLAP, s, worst_i, worst
-                break
+                return OVERLAP, s, worst_i, worst
             if SETTLE:
                 bad = settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f,
                                      force_f, ref_f, stale, prm, drive)
@@ -483,12 +478,11 @@ def make_step_kernel(plan, *, cache=True):
                                   ref_pos, stale, prm)
             if bad >= 0:
                 status, value = speed_status(tr, bad, prm.inv_dt)
-                done, particle = s, bad
-                break
+                return status, s, bad, value
             if step % sample_every == 0:
                 write_sample(tr, image, period, prm.mass, prm.inv_dt, step, prm.dt, samples,
                              n_samples)
-        return status, done, particle, value
+        return DONE, nsteps, -1, 0.0
 
     if not (plan.flush and FLUSH):
         return run_steps
