@@ -26,6 +26,9 @@ from .walls import build_wall_items, wall_item_forces
 
 # EVENTS_FULL: an event or sample buffer is full (drain it and call again)
 DONE, EVENTS_FULL, NEIGHBOURS_FULL, NOT_FINITE, OVERLAP, RUNAWAY = range(6)
+# A sphere's sum of two squares exceeds a bound only if one square exceeds half of it; the
+# one pass flags columns above this fraction of the bound (rounding margin) for the exact check.
+SUSPECT = 0.49
 
 
 @inline_kernel
@@ -218,70 +221,69 @@ def evaluation_points(GEAR, tr, x_f, v_f, force_f, inv_dt):
 @inline_kernel
 def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, force_f, ref_f,
                    stale, prm, drive):
-    """One pass over the spheres of a scene without base friction, whose stacks stay corrected
-    between steps: turn the contact forces in force_f (2n,) [N] and the drive into
-    accelerations, advance the stack tr (K, n, 2) by the step (``integrators.settled``,
-    ``gear_settled``), do :func:`finish_step`'s checks, then write the next step's evaluation
-    point to x_f [m] and, for gear5, v_f [m/s] (2n,) (verlet's velocities are read from its
-    stack: ``integrators.evaluated_velocity``), and zero force_f. ref_f (2n,): the positions
-    [m] at the last list build. The numbers are those of the separate passes bit for bit; one
-    pass streams the arrays through the cache once instead of five times. So that LLVM
-    vectorises the loop, it has no branch (the checks count; a periodic wrap, rare, is done
-    after it) and reads nothing it has written (the values the checks and the evaluation point
-    need stay in registers: in a vectorised loop a load of a value just stored became a gather
-    that waited for the store). Returns -1, or the first sphere whose speed is NaN or above the
-    runaway bound."""
+    """One pass over the columns (2n degrees of freedom) of a scene without base friction,
+    whose stacks stay corrected between steps: turn the contact forces in force_f (2n,) [N]
+    and the drive into accelerations, advance the stack tr (K, n, 2) by the step
+    (``integrators.settled``, ``gear_settled``), do :func:`finish_step`'s checks, then write
+    the next step's evaluation point to x_f [m] and, for gear5, v_f [m/s] (2n,) (verlet's
+    velocities are read from its stack: ``integrators.evaluated_velocity``), and zero force_f.
+    ref_f (2n,): the positions [m] at the last list build. The numbers are those of the
+    separate passes bit for bit; one pass streams the arrays through the cache once instead
+    of five times. So that LLVM vectorises the loop well, it walks the flat rows with unit
+    stride (a loop over spheres, which reads every row as x, y pairs that the vector code
+    must de-interleave, took gear5 15-18 % longer on an AMD EPYC, AVX2), has no branch, and
+    reads nothing it has written (a load of a value just stored became a gather that waited
+    for the store). The checks are per sphere, so the loop only counts the columns that could
+    fail them (a sphere's |v|^2 or displacement^2 exceeds its bound only if one of its
+    columns' squares exceeds half of it: ``SUSPECT``) and the exact checks run after it when
+    some column was counted; a periodic wrap (y columns, rare) is counted and done after it
+    too. Returns -1, or the first sphere whose speed is NaN or above
+    the runaway bound."""
     r0, r1, r2 = stack_rows(tr)
     r3, r4, r5 = gear_rows(tr) if GEAR else (r2, r2, r2)
     period = prm.period if PERIODIC else 0.0
     drive_fx = drive_force(DRIVE, step, prm, drive)
+    # below half the bound, with a margin for the rounding of the exact checks' sums
+    fast_col = SUSPECT * prm.vmax_dt2
+    moved_col = SUSPECT * prm.half_skin2
     n = image.shape[0]
     fast = 0
     moved = 0
     wraps = 0
-    for i in range(n):
-        ix = 2 * i
-        iy = ix + 1
-        fx = force_f[ix]
-        if DRIVE:
-            fx += drive_fx
-        ax = fx * prm.inv_m
-        ay = force_f[iy] * prm.inv_m
+    for j in range(2 * n):
+        is_y = j & 1
+        f = force_f[j]
+        if DRIVE and not is_y:
+            f += drive_fx
+        acc = f * prm.inv_m
         if GEAR:
-            x0, x1, x2, x3, x4, x5 = gear_settled(r0[ix], r1[ix], r2[ix], r3[ix], r4[ix],
-                                                  r5[ix], ax, prm.half_dt2)
-            y0, y1, y2, y3, y4, y5 = gear_settled(r0[iy], r1[iy], r2[iy], r3[iy], r4[iy],
-                                                  r5[iy], ay, prm.half_dt2)
-            r3[ix] = x3
-            r4[ix] = x4
-            r5[ix] = x5
-            r3[iy] = y3
-            r4[iy] = y4
-            r5[iy] = y5
+            c0, c1, c2, c3, c4, c5 = gear_settled(r0[j], r1[j], r2[j], r3[j], r4[j], r5[j],
+                                                  acc, prm.half_dt2)
+            r3[j] = c3
+            r4[j] = c4
+            r5[j] = c5
         else:
             # verlet does not correct positions: the settled r_0 is the evaluation point's x
-            x0 = evaluation_point(r0[ix], r1[ix], r2[ix], prm.inv_dt)[0]
-            y0 = evaluation_point(r0[iy], r1[iy], r2[iy], prm.inv_dt)[0]
-            x1, x2 = settled(r1[ix], r2[ix], ax, prm.half_dt2)
-            y1, y2 = settled(r1[iy], r2[iy], ay, prm.half_dt2)
-            x3 = x4 = x5 = y3 = y4 = y5 = 0.0  # no such rows
-        write_evaluation_point(GEAR, x_f, v_f, ix, x0, x1, x2, x3, x4, x5, prm.inv_dt)
-        write_evaluation_point(GEAR, x_f, v_f, iy, y0, y1, y2, y3, y4, y5, prm.inv_dt)
-        r0[ix] = x0
-        r0[iy] = y0
-        r1[ix] = x1
-        r2[ix] = x2
-        r1[iy] = y1
-        r2[iy] = y2
-        fast += not x1 * x1 + y1 * y1 <= prm.vmax_dt2
+            c0 = evaluation_point(r0[j], r1[j], r2[j], prm.inv_dt)[0]
+            c1, c2 = settled(r1[j], r2[j], acc, prm.half_dt2)
+            c3 = c4 = c5 = 0.0  # no such rows
+        write_evaluation_point(GEAR, x_f, v_f, j, c0, c1, c2, c3, c4, c5, prm.inv_dt)
+        r0[j] = c0
+        r1[j] = c1
+        r2[j] = c2
+        fast += not c1 * c1 <= fast_col
         if PERIODIC:  # counted here, wrapped after the loop
-            wraps += (y0 >= period) + (y0 < 0.0)
+            wraps += is_y * ((c0 >= period) + (c0 < 0.0))
         if LISTS:
-            dx = x0 - ref_f[ix]
-            dy = y0 - ref_f[iy]
+            d = c0 - ref_f[j]
+            moved += d * d > moved_col
+        force_f[j] = 0.0
+    if LISTS and moved and not wraps:  # a wrap makes the lists stale anyway
+        moved = 0
+        for i in range(n):
+            dx = r0[2 * i] - ref_f[2 * i]
+            dy = r0[2 * i + 1] - ref_f[2 * i + 1]
             moved += dx * dx + dy * dy > prm.half_skin2
-        force_f[ix] = 0.0
-        force_f[iy] = 0.0
     if PERIODIC and wraps:
         for i in range(n):
             iy = 2 * i + 1
