@@ -5,10 +5,11 @@ from dataclasses import dataclass
 
 from .scene import Scene
 
-# Fewest spheres for a settle plan: below, the data stays in the L1 cache and gear5's one pass
-# is slower than its separate passes (bench/settle.py on an Intel Xeon, separate / one pass:
-# gear5 0.94x on 126 spheres, 1.21x on 500, 1.35x on 2,000, 1.38x on 10,000; verlet 1.16x,
-# 1.26x, 1.33x, 1.25x).
+# Fewest spheres for a settle plan: below, the data stays in the L1 cache and the one pass gains
+# little or loses (bench/settle.py, separate / one pass at 126 / 500 / 2,000 / 10,000 spheres:
+# Intel Xeon, sphere-wise pass, gear5 0.94 / 1.21 / 1.35 / 1.38x, verlet 1.16 / 1.26 / 1.33 /
+# 1.25x; AMD EPYC, column-wise pass, gear5 1.03 / 1.15 / 1.14 / 1.13x, verlet 1.05 / 1.16 /
+# 1.16 / 1.15x).
 SETTLE_MIN_SPHERES = 256
 
 

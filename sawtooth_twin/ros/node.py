@@ -56,6 +56,10 @@ from .twin import Frame, Twin, with_drive
 DIAGNOSTICS_PERIOD = 1.0  # [s of simulated time] between routine diagnostics
 HEARTBEAT_PERIOD = 1.0  # [s wall] diagnostics at least this often while paused or stopped
 MAX_TICK = 0.05  # [s wall] a tick stops stepping after this, so services stay responsive
+# The pacing timer fires four times per frame period, so that a frame waits at most a quarter
+# period once due: at one tick per period the ticks race the schedule (a tick a little early
+# finds its frame not yet due, which then goes out a period late).
+TICKS_PER_FRAME = 4
 
 
 class ParameterRefused(SceneError):
@@ -188,9 +192,8 @@ class TwinNode(Node):
             self._publish("tf_static", ma.static_transform(
                 self.fixed_frame_id, self.frame_id, stamp_ns=self.twin.time_ns), self.twin.time_ns)
             self._publish_markers()
-            self._wall0 = time.monotonic()
-            self._sim0 = self.twin.time
-            self._rtf_mark = (self._wall0, self._sim0)
+            self._repace()
+            self._schedule_started = False  # restarted at the first tick
             self.measured_rtf: float | None = None  # [x real time], None until measured
             # pacing: how late frames are against their wall-clock schedule (paced runs only)
             self.late_frames = 0  # frames published more than one publish period late
@@ -396,7 +399,7 @@ class TwinNode(Node):
     def _tick_period(self) -> float:
         if self.real_time_factor <= 0:
             return 0.0
-        return 1.0 / (self.twin.publish_rate * self.real_time_factor)
+        return 1.0 / (TICKS_PER_FRAME * self.twin.publish_rate * self.real_time_factor)
 
     def _repace(self) -> None:
         """Start pacing (and measuring the pace) afresh from now, after a pause, a reset or a
@@ -408,6 +411,10 @@ class TwinNode(Node):
     def _tick(self) -> None:
         if self.paused or self.twin.unstable is not None or self.finished.done():
             return
+        if not self._schedule_started:
+            # the schedule starts when the executor runs, not when the node was built
+            self._schedule_started = True
+            self._repace()
         if self.real_time_factor <= 0:
             self.step_frame()  # one frame a tick: the executor serves the others in between
             return

@@ -4,11 +4,14 @@ those of the separate passes bit for bit, in any chunking, through wraps, rebuil
 re-sorts."""
 import dataclasses
 
+import numba
 import numpy as np
 import pytest
 
 from bench.lammps.workload import Workload
 from sawtooth_twin import Scene, Simulator
+from sawtooth_twin.engine.kernels.jit import JIT_OPTIONS
+from sawtooth_twin.engine.kernels.step import SUSPECT
 from sawtooth_twin.engine.plan import SETTLE_MIN_SPHERES, Plan
 from sawtooth_twin.errors import SimulationUnstable
 
@@ -100,3 +103,27 @@ def test_a_settle_plan_needs_a_scene_without_base_friction(method):
     small = Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES - 1).scene_dict(method))
     assert not Plan.of(small).settle
     assert Plan.of(Scene.from_dict(Workload(count=SETTLE_MIN_SPHERES).scene_dict(method))).settle
+
+
+@numba.njit(**{**JIT_OPTIONS, "cache": False})
+def _missed(dx, dy, bound, fraction):
+    """How many (dx[k], dy[k]) pass the one pass's exact check (dx^2 + dy^2 > bound) with
+    neither column's square above fraction x bound, in the kernels' arithmetic."""
+    missed = 0
+    for k in range(dx.shape[0]):
+        flagged = dx[k] * dx[k] > fraction * bound or dy[k] * dy[k] > fraction * bound
+        missed += dx[k] * dx[k] + dy[k] * dy[k] > bound and not flagged
+    return missed
+
+
+def test_no_sphere_past_its_bound_escapes_the_column_count():
+    """settle_spheres counts columns above SUSPECT x a sphere's bound and checks the spheres
+    exactly only then: every sphere past its bound must have such a column, in rounded
+    arithmetic too. Seeded fuzz along the bound, densest on the diagonal (equal columns)."""
+    rng = np.random.default_rng(0)
+    bound = (0.5 * 1.2e-3) ** 2  # a half skin squared [m^2]
+    angle = np.pi / 4 + rng.normal(0.0, 0.05, 1_000_000)
+    r = np.sqrt(bound) * (1.0 + rng.uniform(-1e-15, 0.2, angle.size))
+    dx, dy = r * np.cos(angle), r * np.sin(angle)
+    assert _missed(dx, dy, bound, SUSPECT) == 0
+    assert _missed(dx, dy, bound, 0.55) > 1000  # the fuzz reaches what a looser count misses

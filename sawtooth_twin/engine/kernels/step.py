@@ -231,14 +231,14 @@ def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, forc
     separate passes bit for bit; one pass streams the arrays through the cache once instead
     of five times. So that LLVM vectorises the loop well, it walks the flat rows with unit
     stride (a loop over spheres, which reads every row as x, y pairs that the vector code
-    must de-interleave, took gear5 15-18 % longer on an AMD EPYC, AVX2), has no branch, and
-    reads nothing it has written (a load of a value just stored became a gather that waited
-    for the store). The checks are per sphere, so the loop only counts the columns that could
-    fail them (a sphere's |v|^2 or displacement^2 exceeds its bound only if one of its
-    columns' squares exceeds half of it: ``SUSPECT``) and the exact checks run after it when
-    some column was counted; a periodic wrap (y columns, rare) is counted and done after it
-    too. Returns -1, or the first sphere whose speed is NaN or above
-    the runaway bound."""
+    must de-interleave, took gear5 12-23 % longer on an AMD EPYC, AVX2: bench/versus.py),
+    has no branch, and reads nothing it has written (a load of a value just stored became a
+    gather that waited for the store). The checks are per sphere, so the loop only counts the
+    columns that could fail them (a sphere's |v|^2 or displacement^2 exceeds its bound only
+    if one of its columns' squares exceeds half of it: ``SUSPECT``) and the exact checks run
+    after it when some column was counted; a periodic wrap (y columns, rare) is counted and
+    done after it too. Returns -1, or the first sphere whose speed is NaN or above the
+    runaway bound."""
     r0, r1, r2 = stack_rows(tr)
     r3, r4, r5 = gear_rows(tr) if GEAR else (r2, r2, r2)
     period = prm.period if PERIODIC else 0.0
