@@ -5,8 +5,9 @@ Usage (from the repository root):
 
 Measures, on one core, (1) the standard scene (fill 0.6, 126 spheres) with gear5 and verlet,
 (2) the cost per particle-step from 100 to 10,000 spheres (the standard channel with more
-cells), (3) where the time goes: the same state run with one term compiled out at a time, and each
-stage of the step timed alone on the standard state (bench/stages.py),
+cells), (3) where the time goes: the same state run with one term compiled out at a time, the running
+kernel's stages counted in CPU cycles (a profile plan, kernels/cycles.py), and each stage of
+the step timed alone on the standard state (bench/stages.py),
 (4) compile time of a kernel into an empty cache and its load time from the cache, and (5)
 whether this CPU pays for subnormal numbers: the standard scene with gear5 run once more with
 the kernel's FTZ/DAZ bits off (kernels/fpenv.py), and the count of subnormal entries left in
@@ -36,6 +37,7 @@ sys.path.insert(0, str(ROOT))
 from bench.cpu import cpu_model  # noqa: E402
 from bench.stages import PARTS, stage_seconds  # noqa: E402
 from sawtooth_twin import Scene, Simulator  # noqa: E402
+from sawtooth_twin.engine.kernels.cycles import counter_hz  # noqa: E402
 from sawtooth_twin.resources import find_scene  # noqa: E402
 
 OUT = ROOT / "docs" / "benchmarks"
@@ -131,6 +133,25 @@ def main() -> None:
         rows.append(speed_row("ablation", name, n, per_s, base.dt))
         print(f"  {name:16s} {per_s * base.dt / n * 1e9:6.1f} ns per particle-step", flush=True)
 
+    print("== the running kernel's stages (standard state, cycle counters: Plan.profile)",
+          flush=True)
+    hz = counter_hz()
+    for m, sim in sims.items():
+        prof = Simulator(standard(m), plan=dataclasses.replace(sim.plan, profile=True))
+        prof.set_state(sim.state)
+        t0 = time.perf_counter()
+        prof.run(seconds)
+        wall = time.perf_counter() - t0
+        per_step = 1e9 / (prof.step_count - sim.step_count) / n  # [ns per particle-step]
+        stages = {k: v / hz * per_step for k, v in prof.stage_cycles.items() if v}
+        stages["sum"] = sum(stages.values())
+        stages["clock"] = wall * per_step  # the profile kernel's own time, counters included
+        for k, v in stages.items():
+            rows.append({"section": f"running {m}", "variant": k, "spheres": n,
+                         "ns_per_particle_step": v})
+        print(f"  {m:7s} " + ", ".join(f"{k} {v:.1f}" for k, v in stages.items())
+              + " ns per particle-step", flush=True)
+
     print("== each stage alone (standard state, bench/stages.py)", flush=True)
     for m, sim in sims.items():
         stages = {k: v / n * 1e9 for k, v in stage_seconds(
@@ -184,7 +205,7 @@ def write(rows: list[dict], *, cpu: str, subnormals_left: dict[str, int], comman
         if r["section"] == "compile":
             lines.append(f"| compile | {r['variant']} | {r['spheres']} | cold {r['cold_s']:.1f} s"
                          f" | from cache {r['warm_s']:.2f} s | |")
-        elif r["section"].startswith("stages"):
+        elif r["section"].startswith(("stages", "running")):
             lines.append(f"| {r['section']} | {r['variant']} | {r['spheres']} | | | "
                          f"{r['ns_per_particle_step']:.1f} |")
         else:

@@ -10,8 +10,8 @@ under another package name and imported beside this tree's package (the package 
 only relatively). For each method and size, one simulator of each package runs the same scene
 from the same seed, warmed 0.2 s, and their runs alternate (``bench/ab.py``), each of about
 ``--particle-steps`` particle-steps; both compile into a fresh numba cache (about 30 s a
-kernel). Prints base / this tree per line (above 1: this tree is
-faster). Cases: ``workload``, the bench-lammps scene at each size (``bench/lammps/workload.py``);
+kernel). Prints base / this tree per line (above 1: this tree is faster). Cases:
+``workload``, the bench-lammps scene at each size (``bench/lammps/workload.py``);
 ``standard``, the standard scene (126 spheres; ``--sizes`` is ignored).
 
 Two compilations of the same code run measurably apart (a compiled kernel's speed carries a
@@ -30,6 +30,7 @@ import sys
 import tarfile
 import tempfile
 from pathlib import Path
+from types import ModuleType
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -49,7 +50,7 @@ BASE_NAME = "sawtooth_twin_base"
 LOCK_PATCH = "IndexDataCacheFile.save = _locked_save"
 
 
-def import_revision(rev: str, into: Path):
+def import_revision(rev: str, into: Path) -> ModuleType:
     """Import revision ``rev``'s package as BASE_NAME from a copy under ``into``."""
     tar = subprocess.run(["git", "archive", rev, "sawtooth_twin"], cwd=ROOT, check=True,
                          capture_output=True).stdout
@@ -62,7 +63,7 @@ def import_revision(rev: str, into: Path):
     return importlib.import_module(BASE_NAME)
 
 
-def simulator(pkg, case: str, method: str, count: int):
+def simulator(pkg: ModuleType, case: str, method: str, count: int | None):
     """A warmed simulator of ``pkg`` for the case."""
     if case == "workload":
         scene = pkg.Scene.from_dict(Workload(count=count).scene_dict(method))

@@ -25,7 +25,10 @@ class Plan:
     (``engine/ordering.py``; off to measure what that saves, and without pairs it does nothing);
     settle: keep the stacks corrected between steps and settle a step and predict the next in
     one pass (``kernels/step.settle_spheres``): scenes without base friction only, on by
-    default from SETTLE_MIN_SPHERES spheres (off to compare with the separate passes).
+    default from SETTLE_MIN_SPHERES spheres (off to compare with the separate passes);
+    profile: count the cycles of each stage of the running kernel (``kernels/cycles.py``,
+    ``Simulator.stage_cycles``; off by default: a profile kernel reads the counter about a
+    dozen times a step).
     """
     method: str
     pairs: bool
@@ -37,6 +40,7 @@ class Plan:
     flush: bool = True
     resort: bool = True
     settle: bool = False
+    profile: bool = False
 
     BLOCKS = ("pairs", "walls", "base", "drive", "periodic")
 
@@ -67,7 +71,7 @@ class Plan:
 
     def variant(self, other: "Plan") -> "Plan":
         """``other``, checked to be this plan with blocks left out (a kernel variant: the same
-        scene run without a term); observe, flush, resort and settle are free. ValueError if
+        scene run without a term); observe, flush, resort, settle and profile are free. ValueError if
         it adds a block or names another integrator (whose stacks have another depth)."""
         if other.method != self.method:
             raise ValueError(f"the plan's method {other.method!r} is not the scene's "

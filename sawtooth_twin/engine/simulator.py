@@ -12,6 +12,7 @@ from .geometry import ChannelGeometry, channel_geometry, wall_list_reach
 from .integrators import INTEGRATORS
 from .kernels import step as step_kernel
 from .kernels.base import slave_rolling_spins
+from .kernels.cycles import STAGES, empty_cycles
 from .kernels.layout import NO_DRIVE, DriveTerms, EventBuffers, Params, WorkArrays
 from .kernels.walls import WallArrays
 from .neighbours import SKIN_FRACTION, NeighbourList
@@ -164,7 +165,8 @@ class Simulator:
         self.neighbours = NeighbourList.empty(n, list_capacity, list_capacity)
         self._work = WorkArrays(scratch=np.zeros((4, n, 2)),  # kernel work arrays
                                 touched=np.zeros(n, np.bool_),  # all False between steps
-                                positions=np.zeros((n, 2)))
+                                positions=np.zeros((n, 2)),
+                                ticks=empty_cycles())  # a profile plan's stage counts
         self._min_pair_events = min_pair_events
         self._pair_events = np.zeros((0, 4))  # sized to the pair list in _fit_event_buffers
         self._wall_events = np.zeros((max(1 << 14, 4 * n), 7))
@@ -300,6 +302,13 @@ class Simulator:
     def spin_angles(self) -> np.ndarray:
         """(n, 2) [rad]: the integrated horizontal spin (rotation vector components)."""
         return self._spin_level(0)
+
+    @property
+    def stage_cycles(self) -> dict[str, int]:
+        """A profile plan's cycle counts per stage of the step kernel since the start
+        (``kernels/cycles.py``: name -> counter ticks; ``cycles.counter_hz`` converts them to
+        seconds); all 0 for other plans."""
+        return dict(zip(STAGES, (int(k) for k in self._work.ticks)))
 
     @property
     def kernel_params(self) -> Params:

@@ -42,13 +42,14 @@ EventBuffers.__doc__ = """What the kernel records between two drains: finished p
 must have room for one event per listed pair and step, the wall buffer for one per sphere, or a
 call returns EVENTS_FULL at once."""
 
-WorkArrays = namedtuple("WorkArrays", ["scratch", "touched", "positions"])
+WorkArrays = namedtuple("WorkArrays", ["scratch", "touched", "positions", "ticks"])
 WorkArrays.__doc__ = """Work arrays: scratch (4, n, 2) evaluated velocities (unused by verlet's
 settle plans, whose contact loops read them from the stack), spins, forces (then
 accelerations), angular accelerations; touched (n,) bool, all False between calls; positions
 (n, 2) the evaluated positions of settle plans (``step.settle_spheres``; an array of its own:
 as a plane of scratch, next to the forces the pair loop adds into, the kernel ran 24 % slower in
-a side measurement on 126 spheres)."""
+a side measurement on 126 spheres); ticks (len(cycles.STAGES),) int64 the cycle counts of a
+profile plan's stages (``kernels/cycles.py``; untouched by other plans)."""
 
 DriveTerms = namedtuple("DriveTerms", ["amplitude", "omega", "phase", "step"])
 DriveTerms.__doc__ = """The drive X(t) = -amplitude cos(phase + omega dt (k - step)) at step k:

@@ -6,8 +6,10 @@ neighbour-list rebuild. It stops early with a status the Python wrapper acts on.
 """
 import math
 
+from . import cycles as stage
 from .base import anchor_spin, kondic_friction, slave_spin, slip_reversed, snap_to_rolling
 from .cell_list import build_neighbours
+from .cycles import lap, start
 from .fpenv import FLUSH, FTZ_DAZ, read_mxcsr, write_mxcsr
 from .integrators import (
     correct,
@@ -83,15 +85,16 @@ def accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive):
 
 
 @inline_kernel
-def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, ACCEL, STACKED, step, spheres,
-             scratch, lists, walls, events, prm, drive):
+def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, ACCEL, STACKED, PROFILE, step,
+             spheres, scratch, lists, walls, events, prm, drive, ticks):
     """Accelerations at the evaluation point (x_ev, v_ev, w_ev): force (n, 2), zeroed by the
     caller (fused with its own loops), gets the contact forces, then, with ACCEL,
     :func:`accelerations` makes it the translational acceleration [m/s^2] and alpha (n, 2) the
     angular one [rad/s^2] (without, force keeps the contact forces [N] for
     :func:`settle_spheres`). With STACKED the velocities come from the corrected verlet stack
     instead of v_ev (``integrators.evaluated_velocity``). w_ev is read for sliding spheres
-    only. The flags are the caller's compile-time constants.
+    only. With PROFILE the stages' cycles are added to ticks (``cycles.STAGES``). The flags are
+    the caller's compile-time constants.
     spheres = (tr, rot, anchor, image, rolling, slip_u, wall_since, wall_last) state arrays;
     scratch = (x_ev, v_ev, w_ev, force, alpha); lists = (pair_start, pair_i, pair_j, pair_since,
     wall_start, wall_i, wall_item, touched) (see ``neighbours.NeighbourList``; touched: (n,)
@@ -108,11 +111,13 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, ACCEL, STACKED, step,
     period = prm.period if PERIODIC else 0.0
     worst = 0.0
     worst_i = -1
+    t = start(PROFILE)
     if PAIRS:
         worst, worst_i = pair_forces(
             x_ev, vel, force, pair_start, pair_i, pair_j, period, PERIODIC, prm.diameter,
             prm.k_n, prm.gamma_m, prm.inv_d, OBSERVE, pair_since, step,
             pair_events, n_pair_events, STACKED, accel, prm.inv_dt)
+    t = lap(PROFILE, ticks, stage.PAIRS, t)
     if WALLS:
         o, oi = wall_item_forces(
             x_ev, vel, force, walls, wall_start, wall_i, wall_item, prm.radius, prm.k_w,
@@ -122,8 +127,10 @@ def evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, ACCEL, STACKED, step,
             worst = o
             worst_i = oi
 
+    t = lap(PROFILE, ticks, stage.WALLS, t)
     if ACCEL:
         accelerations(BASE, DRIVE, PERIODIC, step, spheres, scratch, prm, drive)
+        lap(PROFILE, ticks, stage.ACCELERATIONS, t)
     return worst, worst_i
 
 
@@ -368,6 +375,7 @@ def make_step_kernel(plan, *, cache=True):
     RESORT = plan.resort and PAIRS  # spatial re-sort at a rebuild (engine/ordering.py)
     SETTLE = plan.settle  # stacks corrected between steps, one pass per step (settle_spheres)
     STACKED = plan.stacked_velocities  # the contact loops read the velocities from the stack
+    PROFILE = plan.profile  # count each stage's cycles (cycles.py)
 
     @kernel(cache=cache)
     def run_steps(nsteps, step0, state, neighbours, order, walls, buffers, workspace, sample_every,
@@ -388,7 +396,7 @@ def make_step_kernel(plan, *, cache=True):
         (pair_start, pair_i, pair_j, pair_since, spare_start, spare_j, spare_since, wall_start,
          wall_i, wall_item, ref_pos, stale, builds) = neighbours
         pair_events, n_pair_events, wall_events, n_wall_events, samples, n_samples = buffers
-        scratch, touched, positions = workspace
+        scratch, touched, positions, ticks = workspace
         ids, last_sort, sorts = order
         n = tr.shape[1]
         m = 2 * n
@@ -428,7 +436,8 @@ def make_step_kernel(plan, *, cache=True):
                 w_f[j] = rot_f[1, j] * prm.inv_dt
                 force_f[j] = 0.0
             worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, True, False,
-                                      step0, spheres, work, lists, walls, events, prm, drive)
+                                      False, step0, spheres, work, lists, walls, events, prm,
+                                      drive, ticks)
             for j in range(m):
                 tr_f[2, j] = prm.half_dt2 * force_f[j]
                 if BASE:
@@ -439,6 +448,7 @@ def make_step_kernel(plan, *, cache=True):
         fresh = True  # a settle plan's evaluation point is to be taken from the stack
         for s in range(nsteps):
             step = step0 + s + 1  # the step that ends at time step * dt
+            t = start(PROFILE)
             if n_samples[0] >= samples.shape[0]:
                 return EVENTS_FULL, s, -1, 0.0
             if OBSERVE:
@@ -456,6 +466,7 @@ def make_step_kernel(plan, *, cache=True):
                     return NEIGHBOURS_FULL, s, -1, 0.0
                 stale[0] = False
                 builds[0] += 1
+            t = lap(PROFILE, ticks, stage.LISTS, t)
 
             if not SETTLE:
                 predict_all(GEAR, tr_f, v_f, prm.inv_dt)
@@ -466,24 +477,30 @@ def make_step_kernel(plan, *, cache=True):
             elif fresh:
                 evaluation_points(GEAR, tr, x_f, v_f, force_f, prm.inv_dt)
                 fresh = False
+            t = lap(PROFILE, ticks, stage.PREDICT, t)
             worst, worst_i = evaluate(PAIRS, WALLS, BASE, DRIVE, PERIODIC, OBSERVE, not SETTLE,
-                                      STACKED, step, spheres, work, lists, walls, events, prm,
-                                      drive)
+                                      STACKED, PROFILE, step, spheres, work, lists, walls,
+                                      events, prm, drive, ticks)
             if worst > prm.max_overlap:
                 return OVERLAP, s, worst_i, worst
+            t = start(PROFILE)
             if SETTLE:
                 bad = settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f,
                                      force_f, ref_f, stale, prm, drive)
+                t = lap(PROFILE, ticks, stage.SETTLE, t)
             else:
                 correct_all(GEAR, tr_f, force_f, prm.half_dt2)
+                t = lap(PROFILE, ticks, stage.CORRECT, t)
                 bad = finish_step(GEAR, BASE, PERIODIC, LISTS, spheres, rot_f, alpha_f,
                                   ref_pos, stale, prm)
+                t = lap(PROFILE, ticks, stage.FINISH, t)
             if bad >= 0:
                 status, value = speed_status(tr, bad, prm.inv_dt)
                 return status, s, bad, value
             if step % sample_every == 0:
                 write_sample(tr, image, period, prm.mass, prm.inv_dt, step, prm.dt, samples,
                              n_samples)
+            lap(PROFILE, ticks, stage.SAMPLES, t)
         return DONE, nsteps, -1, 0.0
 
     if not (plan.flush and FLUSH):
