@@ -71,7 +71,7 @@ PLANS: list[tuple[tuple[str, ...], dict]] = [
      dict(method="gear5", pairs=True, walls=True, base=True, drive=False)),
     (("tests/engine/test_subnormals.py",),
      dict(method="verlet", pairs=True, walls=True, base=True, drive=False)),
-    (("tests/engine/test_cycles.py",),
+    (("tests/engine/test_stage_cycles.py",),
      dict(method="gear5", pairs=True, walls=True, base=True, drive=True, profile=True)),
 ]
 

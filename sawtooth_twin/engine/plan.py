@@ -71,8 +71,9 @@ class Plan:
 
     def variant(self, other: "Plan") -> "Plan":
         """``other``, checked to be this plan with blocks left out (a kernel variant: the same
-        scene run without a term); observe, flush, resort, settle and profile are free. ValueError if
-        it adds a block or names another integrator (whose stacks have another depth)."""
+        scene run without a term); observe, flush, resort, settle and profile are free.
+        ValueError if it adds a block or names another integrator (whose stacks have another
+        depth)."""
         if other.method != self.method:
             raise ValueError(f"the plan's method {other.method!r} is not the scene's "
                              f"integrator {self.method!r}")

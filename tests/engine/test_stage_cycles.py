@@ -1,5 +1,7 @@
-"""A profile plan (Plan.profile, kernels/cycles.py) counts the cycles of each stage of the
-running kernel and changes no number: its run is the plain plan's bit for bit."""
+"""A profile plan (Plan.profile, kernels/cycles.py, Simulator.stage_cycles) counts the cycles
+of each stage of the running kernel and changes no number: its run is the plain plan's bit for
+bit. (Named to be collected late: tests/kernel_prefetch.py compiles its plan ahead, last-needed
+first, so the test loads it from the cache.)"""
 import dataclasses
 
 import numpy as np
