@@ -5,9 +5,9 @@ Usage (from the repository root):
 
 Measures, on one core, (1) the standard scene (fill 0.6, 126 spheres) with gear5 and verlet,
 (2) the cost per particle-step from 100 to 10,000 spheres (the standard channel with more
-cells), (3) where the time goes: the same state run with one term compiled out at a time, the running
-kernel's stages counted in CPU cycles (a profile plan, kernels/cycles.py), and each stage of
-the step timed alone on the standard state (bench/stages.py),
+cells), (3) where the time goes: the same state run with one term compiled out at a time,
+the running kernel's stages counted in CPU cycles (a profile plan, kernels/cycles.py), and
+each stage of the step timed alone on the standard state (bench/stages.py),
 (4) compile time of a kernel into an empty cache and its load time from the cache, and (5)
 whether this CPU pays for subnormal numbers: the standard scene with gear5 run once more with
 the kernel's FTZ/DAZ bits off (kernels/fpenv.py), and the count of subnormal entries left in

@@ -43,6 +43,7 @@ import sawtooth_twin  # noqa: E402
 from bench.ab import alternate, ratio  # noqa: E402
 from bench.cpu import cpu_model  # noqa: E402
 from bench.lammps.workload import Workload  # noqa: E402
+from sawtooth_twin.resources import find_scene  # noqa: E402
 
 BASE_NAME = "sawtooth_twin_base"
 # The numba cache's save lock (kernels/jit.py) patches numba once per process; a second copy of
@@ -63,12 +64,13 @@ def import_revision(rev: str, into: Path) -> ModuleType:
     return importlib.import_module(BASE_NAME)
 
 
-def simulator(pkg: ModuleType, case: str, method: str, count: int | None):
+def simulator(pkg: ModuleType, case: str, method: str, count: int | None) -> object:
     """A warmed simulator of ``pkg`` for the case."""
     if case == "workload":
         scene = pkg.Scene.from_dict(Workload(count=count).scene_dict(method))
     else:
-        scene = pkg.Scene.from_yaml(ROOT / "config" / "scenes" / "standard.yaml")
+        # this tree's file: a revision's copy is not installed, so it finds no named scene
+        scene = pkg.Scene.from_yaml(find_scene("standard"))
         scene = scene.with_changes(
             integrator=dataclasses.replace(scene.integrator, method=method))
     sim = pkg.Simulator(scene)

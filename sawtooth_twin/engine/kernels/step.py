@@ -250,7 +250,6 @@ def settle_spheres(GEAR, DRIVE, PERIODIC, LISTS, step, tr, image, x_f, v_f, forc
     r3, r4, r5 = gear_rows(tr) if GEAR else (r2, r2, r2)
     period = prm.period if PERIODIC else 0.0
     drive_fx = drive_force(DRIVE, step, prm, drive)
-    # below half the bound, with a margin for the rounding of the exact checks' sums
     fast_col = SUSPECT * prm.vmax_dt2
     moved_col = SUSPECT * prm.half_skin2
     n = image.shape[0]
