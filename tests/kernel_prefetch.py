@@ -32,6 +32,10 @@ PLANS: list[tuple[tuple[str, ...], dict]] = [
      dict(method="gear5", pairs=True, walls=True, base=False, drive=True)),
     (("tests/bench/test_lammps_crosscheck.py",),
      dict(method="verlet", pairs=True, walls=True, base=False, drive=True)),
+    (("tests/engine/test_settle.py",),
+     dict(method="gear5", pairs=True, walls=True, base=False, drive=True, settle=True)),
+    (("tests/engine/test_settle.py",),
+     dict(method="verlet", pairs=True, walls=True, base=False, drive=True, settle=True)),
     (("tests/engine/test_base_friction.py", "tests/engine/test_stability.py"),
      dict(method="gear5", pairs=False, walls=False, base=True, drive=True)),
     (("tests/engine/test_base_friction.py",),
@@ -78,8 +82,8 @@ PLANS: list[tuple[tuple[str, ...], dict]] = [
 
 def full_fields(fields: dict) -> dict:
     """A PLANS entry as every field of a Plan (periodic with the walls, as Plan.of does;
-    observe, flush and resort as a Simulator's defaults unless given; settle off, as for the
-    small scenes of :func:`scene_for`)."""
+    observe, flush and resort as a Simulator's defaults unless given; settle off unless
+    given, as for the small scenes of :func:`scene_for`)."""
     return {"periodic": fields["walls"], "observe": True, "flush": True, "resort": True,
             "settle": False, **fields}
 

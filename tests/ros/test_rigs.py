@@ -301,11 +301,19 @@ def test_a_late_viewer_gets_each_rigs_frames_and_a_stamped_drift(rigs):
                                    lambda m, rig=rig: plain[rig].append(m.data), qos.STATUS)
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(viewer)
+
+    def paired(rig: str) -> bool:
+        # a stamped drift seen as a plain Float64 too: the two readers match the rig's
+        # writers apart, so under load the plain one may start some frames later
+        return bool({ma.drift_of(m)[1] for m in stamped[rig]} & set(plain[rig]))
+
     try:
         end = time.monotonic() + TIMEOUT
-        while len(tf) < 2 or min(len(v) for v in stamped.values()) < 5:
+        while (len(tf) < 2 or min(len(v) for v in stamped.values()) < 5
+               or not all(paired(rig) for rig in RIGS)):
             assert time.monotonic() < end, ([ma.transforms_of(m) for m in tf],
-                                            {r: len(v) for r, v in stamped.items()})
+                                            {r: len(v) for r, v in stamped.items()},
+                                            {r: len(v) for r, v in plain.items()})
             ex.spin_once(timeout_sec=0.1)
     finally:
         ex.shutdown()
