@@ -5,7 +5,7 @@
 #   sawtooth-twin sweep calibrate_dilute --out docs/reproduction/calibrate_dilute.csv
 name: calibrate_dilute
 description: dilute drift against the wall restitution (16 mm cell)
-scene: standard
+scene: table1_wall_decade
 set:
   particles.fill: null
   particles.initial_speed: 0.1

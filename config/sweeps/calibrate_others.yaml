@@ -5,7 +5,7 @@
 #   sawtooth-twin sweep calibrate_others --out docs/reproduction/calibrate_others.csv
 name: calibrate_others
 description: Fig 2 in the 20 mm cell, and with elastic spheres, at the calibrated wall
-scene: standard
+scene: table1_wall_decade
 set:
   particles.fill: null
   particles.initial_speed: 0.1

@@ -5,7 +5,7 @@
 #   sawtooth-twin sweep calibrate_restitution --out docs/reproduction/calibrate_restitution.csv
 name: calibrate_restitution
 description: Fig 2 against the wall restitution (16 mm cell)
-scene: standard
+scene: table1_wall_decade
 set:
   particles.fill: null
   particles.initial_speed: 0.1

@@ -5,7 +5,7 @@
 #   sawtooth-twin sweep fig6_fine --out docs/reproduction/fig6_fine.csv
 name: fig6_fine
 description: drift speed against amplitude, finer grid, dilute and jamming fills, f = 5 Hz
-scene: standard
+scene: table1_wall_decade
 set:
   particles.initial_speed: 0.1
   integrator.method: verlet

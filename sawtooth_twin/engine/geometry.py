@@ -126,6 +126,19 @@ class ChannelGeometry:
         codes[corner] = CORNER
         return np.array(FACES)[codes]
 
+    def contact_sides(self, wall_events: np.ndarray) -> np.ndarray:
+        """+1 for each side-wall contact of ``wall_events`` ((k, 7), ``Simulator.wall_events``)
+        that ended on the right wall (x > 0), -1 on the left: the side of the wall item with
+        the largest overlap in its last step in contact (a segment's by its midpoint)."""
+        ev = np.asarray(wall_events, dtype=np.float64).reshape(-1, 7)
+        best = ev[:, 5].astype(np.int64)
+        w = self.walls
+        x = np.empty(len(ev))
+        seg = best >= 0
+        x[seg] = w.seg_a[best[seg], 0] + 0.5 * w.seg_len[best[seg]] * w.seg_e[best[seg], 0]
+        x[~seg] = w.arrays.vert_p[-1 - best[~seg], 0]
+        return np.where(x > 0.0, 1.0, -1.0)
+
     def check_inside(self, positions: np.ndarray) -> None:
         """Raise SceneError if a sphere centred at ``positions`` would cut a wall."""
         c = self.clearance(positions)

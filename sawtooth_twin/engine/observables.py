@@ -56,6 +56,23 @@ def post_collision_angles(wall_events: np.ndarray) -> np.ndarray:
     return np.degrees(np.arctan2(np.abs(ev[:, 3]), ev[:, 4]))
 
 
+def signed_post_collision_angles(wall_events: np.ndarray, sides: np.ndarray) -> np.ndarray:
+    """Angle gamma [deg] in [0, 360) of each velocity right after a side-wall collision, from
+    the channel axis pointing against the drift (+y), turning towards the channel's inside
+    from the wall that was hit: 90 deg leads straight away from that wall, 180 deg with the
+    drift, 270 deg back into the wall's side. This is the paper's signed scale (Fig 1b, Fig
+    5's caption): leaving a long face (18 deg off the axis, beta = 72 deg) a sphere moves
+    within [18, 198] deg, and the caption's "between 90 and 198 degrees" is the part of that
+    along the drift. The folded angle of :func:`post_collision_angles` is min(gamma, 360 -
+    gamma). wall_events: the rows of :func:`post_collision_angles`; sides: +1 where the
+    contact was with the right wall (x > 0), -1 with the left (``ChannelGeometry.
+    contact_sides``)."""
+    ev = np.asarray(wall_events)
+    ev = ev.reshape(-1, ev.shape[-1] if ev.ndim == 2 else 5)
+    away = -np.asarray(sides, dtype=np.float64) * ev[:, 3]  # velocity away from the wall hit
+    return np.degrees(np.arctan2(away, ev[:, 4])) % 360.0
+
+
 def contact_durations(first_step: np.ndarray, end_step: np.ndarray, dt: float) -> np.ndarray:
     """Durations [s] of finished contacts from their first step in contact and first step
     apart."""
@@ -74,18 +91,26 @@ def mean_estimate(values: np.ndarray) -> Estimate:
 # ----------------------------------------------------------------------------- the table
 
 GAMMA_BINS = np.linspace(0.0, 180.0, 19)  # [deg] the histogram of post-collision angles
+SIGNED_GAMMA_BINS = np.linspace(0.0, 360.0, 37)  # [deg] the same on the signed scale
+# [deg] Fig 5's caption: "values of gamma between 90 and 198 degrees make the particles go
+# into the direction of the average drift" (198 = 270 - beta: along the long face)
+GAMMA_WINDOW = (90.0, 198.0)
 
 
 @dataclass(frozen=True)
 class Measured:
     """What a finished run measured after its warm-up, computed once for all observables:
-    drift (Estimate [m/s]), gamma [deg] and faces (names of ``geometry.FACES``) of the
-    side-wall collisions, contacts (Estimate [s] of the sphere-sphere contact durations)."""
+    drift (Estimate [m/s]), gamma [deg] (folded, [0, 180]), signed_gamma [deg] (the signed
+    scale, [0, 360)) and faces (names of ``geometry.FACES``) of the side-wall collisions,
+    contacts (Estimate [s] of the sphere-sphere contact durations), kinetic_energy [J]: the
+    mean translational kinetic energy per sphere in the container frame."""
 
     drift: Estimate
     gamma: np.ndarray
+    signed_gamma: np.ndarray
     faces: np.ndarray
     contacts: Estimate
+    kinetic_energy: float
 
 
 @dataclass(frozen=True)
@@ -105,6 +130,12 @@ class Observable:
 def _share_over_90(gamma: np.ndarray) -> float:
     """Fraction of post-collision angles [deg] above 90 deg (NaN for none)."""
     return float(np.mean(gamma > 90.0)) if len(gamma) else math.nan
+
+
+def _share_in_window(gamma: np.ndarray) -> float:
+    """Fraction of signed post-collision angles [deg] inside GAMMA_WINDOW (NaN for none)."""
+    lo, hi = GAMMA_WINDOW
+    return float(np.mean((gamma >= lo) & (gamma <= hi))) if len(gamma) else math.nan
 
 
 def _by_face(face: str) -> tuple[Observable, Observable]:
@@ -129,6 +160,13 @@ OBSERVABLES: tuple[Observable, ...] = (
     Observable("gamma_histogram", "", "wall events",
                lambda m: np.histogram(m.gamma, GAMMA_BINS)[0].tolist(),
                "their counts in GAMMA_BINS (10 deg wide, 0 to 180 deg), a JSON list"),
+    Observable("gamma_in_window", "", "wall events",
+               lambda m: _share_in_window(m.signed_gamma),
+               "fraction of their signed post-collision angles in GAMMA_WINDOW (90 to 198 deg)"),
+    Observable("signed_gamma_histogram", "", "wall events",
+               lambda m: np.histogram(m.signed_gamma, SIGNED_GAMMA_BINS)[0].tolist(),
+               "their signed angles counted in SIGNED_GAMMA_BINS (10 deg wide, 0 to 360 deg), "
+               "a JSON list"),
     *(o for face in FACES for o in _by_face(face)),
     Observable("contact_count", "", "pair events", lambda m: m.contacts.n,
                "number of finished sphere-sphere contacts after the warm-up"),
@@ -136,14 +174,23 @@ OBSERVABLES: tuple[Observable, ...] = (
                "their mean duration"),
     Observable("contact_duration_stderr", "s", "pair events", lambda m: m.contacts.stderr,
                "its standard error"),
+    Observable("kinetic_energy", "J", "samples", lambda m: m.kinetic_energy,
+               "mean translational kinetic energy per sphere (container frame)"),
 )
 
 
 def measure(sim: Simulator, since: float) -> Measured:
     """What ``sim``, a finished run, measured after ``since`` [s]."""
     gamma, faces = sim.post_collision_angles(since=since, by_face=True)
-    return Measured(drift=sim.drift_velocity(since=since), gamma=gamma, faces=faces,
-                    contacts=sim.mean_contact_duration(since=since))
+    ev = sim.wall_events
+    ev = ev[ev[:, 2] * sim.dt >= since]  # the contacts post_collision_angles kept
+    sides = sim.geometry.contact_sides(ev) if sim.geometry is not None else np.zeros(0)
+    samples = sim.samples_since(since)
+    kinetic = (float(np.mean(samples[:, 2])) / sim.scene.particles.count if len(samples)
+               else math.nan)
+    return Measured(drift=sim.drift_velocity(since=since), gamma=gamma,
+                    signed_gamma=signed_post_collision_angles(ev, sides), faces=faces,
+                    contacts=sim.mean_contact_duration(since=since), kinetic_energy=kinetic)
 
 
 def observe(sim: Simulator, since: float) -> dict[str, Any]:

@@ -16,9 +16,10 @@ stop                  what ended the run: ``duration``, ``laps`` or ``max_durati
                       (``laps`` also when the target is first met at the cap's own check)
 (observables)         every entry of ``engine.observables.OBSERVABLES``, measured after the
                       warm-up: drift_speed, drift_stderr, wall_collisions, gamma_over_90,
-                      gamma_histogram, wall_collisions_FACE and gamma_over_90_FACE per face
+                      gamma_histogram, gamma_in_window, signed_gamma_histogram,
+                      wall_collisions_FACE and gamma_over_90_FACE per face
                       (``ChannelGeometry.contact_faces``), contact_count, contact_duration,
-                      contact_duration_stderr
+                      contact_duration_stderr, kinetic_energy
 setup_time            wall time [s] to build the Simulator (compile or cache load included)
 wall_time             wall time [s] of the run itself
 ===================== ==============================================================
@@ -45,6 +46,8 @@ STATUS_OF = {"refused": "unstable", "diverged": "unstable", "scene": "scene_erro
 # per face of the side walls: collisions that ended on it, and the fraction above 90 deg (the
 # columns a CSV from before they existed lacks: store.prepare_csv adds them, empty)
 FACE_COLUMNS = tuple(f"{c}_{f}" for f in FACES for c in ("wall_collisions", "gamma_over_90"))
+# every column added after the first CSVs were written (empty in their older rows)
+ADDED_COLUMNS = (*FACE_COLUMNS, "gamma_in_window", "signed_gamma_histogram", "kinetic_energy")
 
 
 def check_steps(length: RunLength, dt: float) -> tuple[int, int, int]:

@@ -6,6 +6,8 @@ A sweep spec is YAML (or a dict), in the scene's units (SI, degrees only in ``_d
     description: free text        # optional
     scene: standard               # a file in config/scenes, a path (relative to the spec
                                   # first), or an inline scene mapping
+    # scenes: [paper_table1, standard]  # or instead: several such scenes, the slowest axis
+                                  #   (its CSV column ``scene`` holds each run's name)
     set:                          # optional fixed changes, dotted scene keys; null deletes
       channel.cells: 4            #   a key or a block (drive: null, particles.count: null)
     grid:                         # cartesian product of these lists, in this order
@@ -58,7 +60,9 @@ from ..resources import YamlLoader, find_config, find_scene
 RUN_COLUMNS = ("spheres", "method", "dt", "sim_time", "laps", "stop")
 TIMING_COLUMNS = ("setup_time", "wall_time")
 OBSERVABLE_COLUMNS = (*RUN_COLUMNS, *(o.name for o in OBSERVABLES), *TIMING_COLUMNS)
-_TOP_KEYS = ("name", "description", "scene", "set", "grid", "zip", "seeds", "run", "columns")
+_TOP_KEYS = ("name", "description", "scene", "scenes", "set", "grid", "zip", "seeds", "run",
+             "columns")
+SCENE_AXIS = "scene"  # the key of the ``scenes`` axis in a run's values and its CSV column
 _RUN_KEYS = ("duration", "laps", "max_duration", "warmup", "check_every")
 _RANGES = ("linspace", "geomspace")
 
@@ -129,7 +133,9 @@ class RunTask:
 @dataclass(frozen=True)
 class SweepSpec:
     """A parsed sweep spec (see the module docstring). ``axes``: tuple of groups, each a tuple
-    of (dotted key, values) varied together; ``seeds`` None means the base scene's seed."""
+    of (dotted key, values) varied together, the ``scenes`` axis first as (SCENE_AXIS, names);
+    ``bases``: the scene dict of each such name ({} without ``scenes``: then ``base``);
+    ``seeds`` None means the base scene's seed."""
     name: str
     base: dict = field(compare=False)
     fixed: dict = field(compare=False)
@@ -137,6 +143,7 @@ class SweepSpec:
     seeds: tuple | None
     length: RunLength
     columns: tuple
+    bases: dict = field(default_factory=dict, compare=False)
 
     @property
     def swept_keys(self) -> list[str]:
@@ -164,11 +171,14 @@ class SweepSpec:
                 raise SpecError(f"integrator override {key!r}; allowed: method, dt")
             if key in self.swept_keys:
                 raise SpecError(f"the integrator override sets {key}, which the grid sweeps")
+        bases = {name: apply_changes(b, self.fixed) for name, b in self.bases.items()}
         base = apply_changes(self.base, self.fixed)
         seeds = self.seeds if self.seeds is not None else (int(base.get("seed", 0)),)
         out, seen = [], {}
         for point in self.points():
-            scene = apply_changes(base, {**point, **override})
+            changes = {k: v for k, v in point.items() if k != SCENE_AXIS}
+            scene = apply_changes(bases[point[SCENE_AXIS]] if self.bases else base,
+                                  {**changes, **override})
             for seed in seeds:
                 scene_s = {**scene, "seed": seed}
                 rid = run_id(scene_s, self.length)
@@ -212,7 +222,12 @@ def parse_spec(data: Mapping[str, Any], *, name: str = "sweep",
     label = data.get("name", name)
     if not isinstance(label, str) or not label:
         raise SpecError(f"name must be a non-empty string, got {label!r}")
-    base = _base_scene(data.get("scene"), base_dir)
+    if ("scene" in data) == ("scenes" in data):
+        raise SpecError("give exactly one of scene (a file in config/scenes, a path, or an "
+                        "inline scene mapping) or scenes (a list of such names or paths)")
+    names = _scene_names(data.get("scenes")) if "scenes" in data else ()
+    bases = {n: _base_scene(n, base_dir) for n in names}
+    base = bases[names[0]] if names else _base_scene(data.get("scene"), base_dir)
     fixed = data.get("set") or {}
     if not isinstance(fixed, Mapping) or not all(isinstance(k, str) for k in fixed):
         raise SpecError("set: expected a mapping of dotted scene keys to values, e.g. "
@@ -223,23 +238,42 @@ def parse_spec(data: Mapping[str, Any], *, name: str = "sweep",
     for key in swept:
         if key in fixed:
             raise SpecError(f"{key} is both in set and swept; keep one")
-        if key == "seed":
-            raise SpecError("seed cannot be swept in grid or zip; use seeds: N or [list]")
-    if "seed" in fixed:
-        raise SpecError("seed cannot be set in set; use seeds: N or [list]")
+        if key in ("seed", SCENE_AXIS):
+            raise SpecError(f"{key} cannot be swept in grid or zip; use "
+                            + ("seeds: N or [list]" if key == "seed" else "scenes: [list]"))
+    for key in ("seed", SCENE_AXIS):
+        if key in fixed:
+            raise SpecError(f"{key} cannot be set in set; use "
+                            + ("seeds: N or [list]" if key == "seed" else "scene or scenes"))
+    if names:
+        axes = (((SCENE_AXIS, names),), *axes)
     spec = SweepSpec(name=label, base=base, fixed=dict(fixed), axes=axes,
                      seeds=_seeds(data.get("seeds")), length=_run_length(data.get("run")),
-                     columns=_columns(data.get("columns")))
-    first = spec.tasks()[0]
-    try:
-        scene = Scene.from_dict(first.scene)
-    except SceneError as exc:
-        raise SpecError(f"the scene of the first run {dict(first.values) or ''} is refused: "
-                        f"{exc}") from exc
+                     columns=_columns(data.get("columns")), bases=bases)
+    # the first run of every scene: a key one of them lacks fails at once
+    firsts: dict = {}
+    for t in spec.tasks():
+        firsts.setdefault(dict(t.values).get(SCENE_AXIS), t)
+    for first in firsts.values():
+        try:
+            scene = Scene.from_dict(first.scene)
+        except SceneError as exc:
+            raise SpecError(f"the scene of the first run {dict(first.values) or ''} is "
+                            f"refused: {exc}") from exc
     if spec.length.laps is not None and scene.channel is None:
         raise SpecError("run.laps needs a channel (laps are counted along its period); "
                         "give run.duration for a scene without one")
     return spec
+
+
+def _scene_names(scenes: Any) -> tuple:
+    if (not isinstance(scenes, list) or not scenes
+            or not all(isinstance(n, str) and n for n in scenes)):
+        raise SpecError(f"scenes = {scenes!r}; allowed: a non-empty list of scene names (files "
+                        "in config/scenes) or paths")
+    if len(set(scenes)) != len(scenes):
+        raise SpecError(f"scenes = {scenes} lists a scene twice; allowed: distinct names")
+    return tuple(scenes)
 
 
 def _plain(data: Any, where: str) -> Any:

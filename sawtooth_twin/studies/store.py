@@ -34,8 +34,8 @@ def prepare_csv(path: Path, fieldnames: Sequence[str], *, addable: Collection[st
                 ) -> set[str]:
     """Make ``path`` ready to append to and return the run_ids already in it: a new file gets
     the header, a half-written last line is cut off, a header from another spec is refused.
-    A file from before the ``addable`` columns existed (the per-face columns,
-    ``protocol.FACE_COLUMNS``), that lacks only them, is rewritten with this header and those
+    A file from before the ``addable`` columns existed (``protocol.ADDED_COLUMNS``: the
+    per-face columns, the signed angles, the kinetic energy), that lacks only some of them, is rewritten with this header and those
     cells empty (not measured), so its runs resume."""
     path.parent.mkdir(parents=True, exist_ok=True)
     header = _csv_text(fieldnames)

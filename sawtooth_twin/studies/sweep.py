@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from .failures import one_line
-from .protocol import FACE_COLUMNS, run_one
+from .protocol import ADDED_COLUMNS, run_one
 from .runner import run_tasks
 from .spec import SpecError, SweepSpec
 from .store import csv_cell, prepare_csv
@@ -49,7 +49,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, *, scheduler: str | None = None,
     out = Path(out)
     tasks = spec.tasks(integrator)
     fields = spec.fieldnames
-    done = prepare_csv(out, fields, addable=FACE_COLUMNS)
+    done = prepare_csv(out, fields, addable=ADDED_COLUMNS)
     todo = [t for t in tasks if t.run_id not in done]
     statuses: dict[str, int] = {}
     lost: list[str] = []

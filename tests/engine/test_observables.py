@@ -9,8 +9,11 @@ from sawtooth_twin.engine.observables import (
     contact_durations,
     drift_velocity,
     mean_estimate,
+    observe,
     post_collision_angles,
+    signed_post_collision_angles,
 )
+from sawtooth_twin.studies.spec import apply_changes, scene_data
 from tests.support import ROOT
 
 
@@ -34,6 +37,74 @@ def test_post_collision_angle_convention():
                    [2, 0, 0, -1.0, -1.0],  # with the drift: 135 deg
                    [3, 0, 0, 0.0, -1.0]])  # straight with the drift: 180 deg
     assert post_collision_angles(ev) == pytest.approx([0.0, 90.0, 135.0, 180.0])
+
+
+def test_signed_angle_convention():
+    """From +y towards the inside of the channel from the wall hit: away from the right wall
+    is -x, away from the left wall +x; leaving a long face along it, with the drift, is
+    180 + 18 deg (beta = 72 deg) on either wall."""
+    long = np.radians(18.0)
+    ev = np.array([[0, 0, 0, -1.0, 0.0],                       # right wall, straight away
+                   [1, 0, 0, 1.0, 0.0],                        # left wall, straight away
+                   [2, 0, 0, 1.0, 0.0],                        # right wall, into its side
+                   [3, 0, 0, 0.0, -1.0],                       # with the drift
+                   [4, 0, 0, np.sin(long), -np.cos(long)],     # right long face, along it
+                   [5, 0, 0, -np.sin(long), -np.cos(long)],    # left long face, along it
+                   [6, 0, 0, 1.0, 1.0]])                       # right wall, back, into its side
+    sides = np.array([1, -1, 1, 1, 1, -1, 1])
+    gamma = signed_post_collision_angles(ev, sides)
+    assert gamma == pytest.approx([90.0, 90.0, 270.0, 180.0, 198.0, 198.0, 315.0])
+    assert np.minimum(gamma, 360.0 - gamma) == pytest.approx(post_collision_angles(ev))
+
+
+def _standard_run(count: int, seconds: float) -> Simulator:
+    scene = apply_changes(scene_data("standard"), {
+        "particles.fill": None, "particles.count": count, "particles.initial_speed": 0.1,
+        "integrator.method": "verlet", "integrator.dt": 2e-4})
+    sim = Simulator(Scene.from_dict(scene))
+    sim.run(seconds)
+    return sim
+
+
+def test_a_sphere_leaves_each_face_into_the_half_plane_the_face_allows():
+    """Physics of the signed scale: a contact ends with the sphere moving away from the face,
+    so on either wall a long face (18 deg off the axis) sends it into [18, 198] deg and a
+    short face (across the axis, facing +y) into v_y > 0, outside (90, 270) deg. A side
+    taken from the wrong wall would put half of them on the other side."""
+    sim = _standard_run(20, 12.0)
+    ev = sim.wall_events
+    faces = sim.geometry.contact_faces(ev)
+    sides = sim.geometry.contact_sides(ev)
+    gamma = signed_post_collision_angles(ev, sides)
+    for side in (1, -1):
+        long = gamma[(faces == "long") & (sides == side)]
+        short = gamma[(faces == "short") & (sides == side)]
+        assert len(long) > 100 and len(short) > 30
+        assert np.all((long >= 18.0 - 1.0) & (long <= 198.0 + 1.0))
+        assert not np.any((short > 90.0 + 1.0) & (short < 270.0 - 1.0))
+
+
+def test_contact_sides_are_the_walls_x_sign():
+    sim = _standard_run(2, 0.0)
+    w = sim.geometry.walls
+    segs = np.arange(len(w.seg_len))
+    verts = np.arange(len(w.arrays.vert_p))
+    ev = np.zeros((len(segs) + len(verts), 7))
+    ev[:, 5] = np.concatenate([segs, -1 - verts])
+    want = np.sign(np.concatenate([w.seg_a[:, 0], w.arrays.vert_p[:, 0]]))  # no wall at x = 0
+    assert np.array_equal(sim.geometry.contact_sides(ev), want)
+    assert set(want) == {-1.0, 1.0}
+
+
+def test_kinetic_energy_is_the_mean_per_sphere_after_the_warmup():
+    """Against 0.5 m |v|^2 from the public velocities at every sample, summed here."""
+    sim = _standard_run(30, 0.0)
+    m, warmup, energies = sim.scene.particles.mass, 0.5, []
+    while sim.time < 1.0 - 1e-9:
+        sim.run_steps(sim.sample_steps)
+        if sim.time >= warmup - 0.5 * sim.dt:
+            energies.append(0.5 * m * float(np.sum(sim.velocities ** 2)) / 30)
+    assert observe(sim, warmup)["kinetic_energy"] == pytest.approx(np.mean(energies), rel=1e-12)
 
 
 def test_contact_durations_and_mean():

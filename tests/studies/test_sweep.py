@@ -14,7 +14,7 @@ import yaml
 from sawtooth_twin import Scene, SceneError, SimulationUnstable, Simulator
 from sawtooth_twin.cli import main
 from sawtooth_twin.engine.geometry import FACES
-from sawtooth_twin.studies.protocol import FACE_COLUMNS, advance, laps_done, run_one
+from sawtooth_twin.studies.protocol import ADDED_COLUMNS, advance, laps_done, run_one
 from sawtooth_twin.studies.spec import (
     OBSERVABLE_COLUMNS,
     RunLength,
@@ -37,7 +37,8 @@ SMALL = scene_dict(particles={"fill": 0.4, "tracer_fraction": 0.1},
 PERIOD = CELLS * 0.0254 * math.tan(math.radians(72.0))  # L = h (tan beta + tan alpha)
 # sim_time is compared in whole steps (steps_of), never as a float
 FLOAT_COLUMNS = ("dt", "laps", "drift_speed", "drift_stderr", "gamma_over_90",
-                 "contact_duration", "contact_duration_stderr",
+                 "gamma_in_window", "contact_duration", "contact_duration_stderr",
+                 "kinetic_energy",
                  *(f"gamma_over_90_{f}" for f in FACES))
 INT_COLUMNS = ("spheres", "wall_collisions", "contact_count",
                *(f"wall_collisions_{f}" for f in FACES))
@@ -94,6 +95,14 @@ def expected_observables(sim: Simulator, y0: np.ndarray, warmup: float) -> dict:
     drift = sim.drift_velocity(since=warmup)
     gamma, faces = sim.post_collision_angles(since=warmup, by_face=True)
     dur = sim.contact_durations(since=warmup)
+    ev = sim.wall_events
+    ev = ev[ev[:, 2] * sim.dt >= warmup]
+    w = sim.geometry.walls
+    item = ev[:, 5].astype(int)  # the wall hit: its start point's (a vertex's) side
+    side = np.sign(np.where(item >= 0, w.seg_a[np.maximum(item, 0), 0],
+                            w.arrays.vert_p[np.maximum(-1 - item, 0), 0]))
+    signed = np.degrees(np.arctan2(-side * ev[:, 3], ev[:, 4])) % 360.0
+    samples = sim.samples_since(warmup)
     by_face = {}
     for f in FACES:
         on = gamma[faces == f]
@@ -110,6 +119,11 @@ def expected_observables(sim: Simulator, y0: np.ndarray, warmup: float) -> dict:
             # 10-degree bins by integer division; 180 deg itself in the last bin
             "gamma_histogram": np.bincount(np.minimum(gamma // 10, 17).astype(int),
                                            minlength=18).tolist(),
+            "signed_gamma_histogram": np.bincount(np.minimum(signed // 10, 35).astype(int),
+                                                  minlength=36).tolist(),
+            "gamma_in_window": float(np.mean((signed >= 90) & (signed <= 198))) if len(signed)
+            else math.nan,
+            "kinetic_energy": float(np.mean(samples[:, 2])) / sim.scene.particles.count,
             "contact_count": len(dur), "contact_duration": float(np.mean(dur)) if len(dur)
             else math.nan,
             "contact_duration_stderr": float(np.std(dur, ddof=1) / math.sqrt(len(dur)))
@@ -123,6 +137,7 @@ def check_row(row: dict, want: dict) -> None:
         assert int(row[col]) == want[col], col
     assert steps_of(row) == want["steps"]
     assert json.loads(row["gamma_histogram"]) == want["gamma_histogram"]
+    assert json.loads(row["signed_gamma_histogram"]) == want["signed_gamma_histogram"]
 
 
 # ----------------------------------------------------------------------------- the spec
@@ -199,6 +214,33 @@ def test_ranges_integrator_override_and_deletion():
     assert SMALL["drive"] and SMALL["particles"]["fill"] == 0.4  # the input is untouched
 
 
+def test_scenes_are_the_slowest_axis_and_keep_each_scenes_run_ids(tmp_path):
+    """A ``scenes`` spec runs every listed scene over the grid; a run's id is its scene's,
+    so it resumes the runs a single-scene spec of that scene wrote."""
+    literal, softer = copy.deepcopy(SMALL), copy.deepcopy(SMALL)
+    softer["contacts"]["wall"] = {"k_n": 1e4, "gamma_n": 1.3e3}
+    for name, scene in (("literal", literal), ("softer", softer)):
+        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(scene))
+    body = {k: v for k, v in spec().items() if k != "scene"}
+    s = parse_spec({**body, "scenes": ["literal.yaml", "softer.yaml"]}, base_dir=tmp_path)
+    tasks = s.tasks()
+    assert s.fieldnames[:2] == ["scene", "particles.fill"] and len(tasks) == 2 * 2 * 2
+    assert [dict(t.values)["scene"] for t in tasks] == ["literal.yaml"] * 4 + ["softer.yaml"] * 4
+    for name, scene in (("literal.yaml", literal), ("softer.yaml", softer)):
+        alone = parse_spec({**body, "scene": scene}).tasks()
+        mine = [t for t in tasks if dict(t.values)["scene"] == name]
+        assert [t.run_id for t in mine] == [t.run_id for t in alone]
+        assert all(Scene.from_dict(t.scene).wall_contacts == Scene.from_dict(scene).wall_contacts
+                   for t in mine)
+    for bad, match in ((dict(spec(), scenes=["literal.yaml"]), "exactly one of scene"),
+                       ({**body, "scenes": ["literal.yaml"] * 2}, "lists a scene twice"),
+                       ({**body, "scenes": []}, "non-empty list of scene names"),
+                       ({**body, "scenes": ["literal.yaml"], "grid": {"scene": ["x"]}},
+                        "scene cannot be swept")):
+        with pytest.raises(SpecError, match=match):
+            parse_spec(bad, base_dir=tmp_path)
+
+
 def test_example_spec_parses():
     s = load_spec(ROOT / "config" / "sweeps" / "example.yaml")
     assert len(s.tasks()) == 8 and set(OBSERVABLE_COLUMNS) <= set(s.fieldnames)
@@ -233,11 +275,12 @@ def test_the_faces_split_the_wall_collisions_and_their_shares():
 
 
 @pytest.mark.dask
-def test_a_csv_from_before_the_face_columns_resumes_with_them_empty(tmp_path):
+def test_a_csv_from_before_the_added_columns_resumes_with_them_empty(tmp_path):
+    """The per-face columns, the signed angles and the kinetic energy came later."""
     s = parse_spec(spec(seeds=[0]))
     out = tmp_path / "old.csv"
     before = [{k: csv_cell(v) for k, v in run_one(t).items()} for t in s.tasks()]
-    old_fields = [c for c in s.fieldnames if c not in FACE_COLUMNS]
+    old_fields = [c for c in s.fieldnames if c not in ADDED_COLUMNS]
     with open(out, "w", newline="") as fh:  # as the sweep wrote it before the columns existed
         w = csv.DictWriter(fh, fieldnames=old_fields, extrasaction="ignore",
                            lineterminator="\n")
@@ -248,7 +291,7 @@ def test_a_csv_from_before_the_face_columns_resumes_with_them_empty(tmp_path):
     after = read(out)
     assert list(after[0]) == s.fieldnames
     for old, new in zip(before, after):
-        assert all(new[c] == "" for c in FACE_COLUMNS)
+        assert all(new[c] == "" for c in ADDED_COLUMNS)
         assert {c: new[c] for c in old_fields} == {c: old[c] for c in old_fields}
     # a header that lacks other columns is still another spec's
     with open(out, "w", newline="") as fh:
