@@ -1,7 +1,8 @@
 # The calibration's sensitivity to the wall (docs/reproduction): Fig 2's dilute slope,
 # cooperative exponent and maximum against the wall restitution e_w at 0.1 m/s in the
-# standard 16 mm cell. The standard itself (e_w = 0.65) is fig2; Table I read literally
-# (e_w = 0.09) is fig2_table1; the cell and the spheres' restitution: calibrate_others.
+# standard 16 mm cell, with Table I's spheres (reading (b), table1_wall_decade, on which
+# the wall was calibrated). e_w = 0.65 and Table I read literally (e_w = 0.09) are fig2's
+# readings (b) and (a); the cell and the spheres' restitution: calibrate_others.
 #   sawtooth-twin sweep calibrate_restitution --out docs/reproduction/calibrate_restitution.csv
 name: calibrate_restitution
 description: Fig 2 against the wall restitution (16 mm cell)

@@ -9,6 +9,7 @@ from sawtooth_twin import Scene, SceneError, Simulator
 from sawtooth_twin.engine.scene import MAX_CELLS, ContactLaw, Drive, Integrator
 from sawtooth_twin.resources import load_yaml
 from sawtooth_twin.studies.spec import apply_changes
+from tests.reference import hertz_collision
 from tests.support import ROOT, R, scene_dict
 
 CONTACTS = {"particle": {"k_n": 1e4, "gamma_n": 5e3}, "wall": {"k_n": 1e4, "gamma_n": 1.3e4}}
@@ -33,11 +34,18 @@ def test_standard_scene_is_the_papers():
     scene = Scene.from_yaml(ROOT / "config/scenes/standard.yaml")
     p = scene.particles
     assert p.mass == pytest.approx(7.12e-3, rel=2e-3)
-    assert scene.particle_contacts.k_n == 1e4 and scene.particle_contacts.gamma_n == 5e3
-    # the wall by restitution (README, calibration): Table I's 1.3e4 1/s read as 1.3e3 1/s
+    # both of Table I's damping constants one decade lower (docs/reproduction, "Three
+    # readings"): 5e3 -> 5e2 1/s between spheres, 1.3e4 -> 1.3e3 1/s at the wall, the wall
+    # given by its restitution
+    assert scene.particle_contacts.k_n == 1e4 and scene.particle_contacts.gamma_n == 5e2
     wall = scene.wall_contacts
     assert wall.k_n == 1e4 and (wall.restitution, wall.at_speed) == (0.65, 0.1)
     assert wall.gamma_n == pytest.approx(1.3e3, rel=0.01)
+    # what they bounce like at 0.1 m/s (the scipy reference, not the engine): steel on steel
+    # near 0.9, steel on the plexiglass wall 0.65, the spheres the more elastic
+    e_pp = hertz_collision(0.1, k_n=1e4, gamma_n=5e2, m_eff=p.mass / 2, d=2 * R)[0]
+    e_pw = hertz_collision(0.1, k_n=1e4, gamma_n=wall.gamma_n, m_eff=p.mass, d=2 * R)[0]
+    assert e_pp == pytest.approx(0.89, abs=0.005) and e_pw == pytest.approx(0.65, abs=0.005)
     assert (scene.channel.passage_width, scene.channel.depth) == (0.016, 0.0254)
     assert scene.drive.amplitude == 0.0075 and scene.drive.frequency == 5.0
     assert scene.channel.beta == pytest.approx(math.radians(72))
