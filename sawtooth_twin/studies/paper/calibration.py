@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 """The figures that calibrate and check the twin rather than reproduce the paper: the dilute
-drift without damping, Table I read literally, the dilute drift against the wall restitution,
-Fig 2 for each calibration candidate, and the figures' integrator against the paper's."""
+drift without damping, Table I read literally in two cells, the dilute drift against the wall
+restitution, Fig 2 for each calibration candidate (the wall calibration ran on reading (b),
+table1_wall_decade), and the figures' integrator against the paper's."""
 from __future__ import annotations
 
 import math
@@ -9,37 +10,45 @@ from pathlib import Path
 from typing import Mapping
 
 from ..markdown import row, table
-from ..plotting import pyplot, save
-from .figures import errorbar, mark_regimes, mm
+from ..plotting import pyplot
+from .figures import Check, errorbar, finish, mark_regimes, mm
 from .fits import DILUTE_END, JAMMING_START, PAPER_EXPONENT, Regimes
+from .readings import STYLE, by_reading, label
 from .runs import Point
 
+UNDAMPED = "no_damping"
 
-def undamped(points: list[Point], out: Path) -> tuple[Path, list[str]]:
-    """Dilute drift with and without contact damping."""
+
+def undamped(points: list[Point], out: Path, note: str) -> tuple[Path, list[str], list[Check]]:
+    """The dilute drift under each reading of Table I and without contact damping (scene
+    no_damping): the paper's "a finite drift remains" without dissipation."""
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    lines = ["## Dilute regime without dissipation (A = 7.5 mm, f = 5 Hz, 300 s)", "",
-             *table(("spheres", "phi/phi_c", "damping", "-<v_y> [mm/s]", "± se",
+    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    readings = by_reading(points)
+    lines = ["## Dilute regime without dissipation (A = 7.5 mm, f = 5 Hz)", "", f"{note}.", "",
+             *table(("spheres", "phi/phi_c", "scene", "-<v_y> [mm/s]", "± se",
                      "wall collisions"), ())]
-    for damped in (True, False):
-        series = sorted((p for p in points if (p.values["contacts.particle.gamma_n"] > 0)
-                         == damped), key=lambda p: p.phi)
+    for s, ps in readings.items():
+        series = sorted(ps, key=lambda p: p.phi)
         errorbar(ax, series, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
-                 label="standard damping" if damped else "gamma_n = gamma_nw = 0 (e = 1)",
-                 fmt="o-", ms=4)
-        lines += [row((p.spheres, f"{p.phi:.3g}", "standard" if damped else "none",
-                       mm(p.drift), mm(p.drift_se), int(p.gamma_counts.sum())))
-                  for p in series]
-    ax.axhline(0, color="k", lw=0.6)
+                 label=label(s), ls="-", ms=4, **STYLE.get(s, {}))
+        lines += [row((p.spheres, f"{p.phi:.3g}", label(s), mm(p.drift), mm(p.drift_se),
+                       int(p.gamma_counts.sum()))) for p in series]
+    ax.axhline(0, color="tab:orange", lw=1.5, label="no drift (the paper: a finite drift "
+               "remains without damping)")
     ax.set(xscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
-           title="Dilute drift with and without damping (5 Hz)")
-    ax.grid(True, which="both", alpha=0.25)
-    ax.legend(fontsize=8)
-    return save(fig, out / "undamped_dilute.png"), lines + [""]
+           title="Dilute drift with and without damping (5 Hz, 7.5 mm)")
+    png = finish(fig, (ax,), note, out / "undamped_dilute.png")
+    free = readings.get(UNDAMPED, [])
+    checks = [Check("No damping", "a finite dilute drift remains with gamma_n = gamma_nw = 0 "
+                    "(here: above 2 se at every fill)",
+                    f"{mm(min(p.drift for p in free))}-{mm(max(p.drift for p in free))} mm/s "
+                    f"at {len(free)} dilute fills", all(p.drift > 2 * p.drift_se for p in free),
+                    "undamped")] if free else []
+    return png, lines + [""], checks
 
 
-def calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+def calibration(points: list[Point], out: Path, note: str) -> tuple[Path, list[str], list]:
     """Dilute drift against the sphere count for each calibrated passage width."""
     widths = sorted({p.values["channel.passage_width"] for p in points})
     plt = pyplot()
@@ -59,15 +68,14 @@ def calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]:
     ax.axhline(0, color="k", lw=0.6)
     ax.set(xscale="log", xlabel="spheres in the 10-cell channel (210 = full)",
            ylabel="-<v_y> [mm/s]", title="Table I literally: dilute drift in two cells")
-    ax.grid(True, which="both", alpha=0.25)
-    ax.legend(fontsize=8)
-    return save(fig, out / "calibrate_width.png"), lines + [""]
+    return finish(fig, (ax,), note, out / "calibrate_width.png"), lines + [""], []
 
 
 STUCK_DRIFT = 1e-4  # [m/s]: a run slower than this moved under half a cell (78 mm) in 300 s
 
 
-def dilute_calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]:
+def dilute_calibration(points: list[Point], out: Path, note: str
+                       ) -> tuple[Path, list[str], list]:
     """The dilute drift against the wall restitution, one line per sphere count, each seed
     shown; a seed below STUCK_DRIFT counts as stuck in a wall orbit."""
     counts = sorted({p.values["particles.count"] for p in points})
@@ -89,9 +97,8 @@ def dilute_calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]
     ax.axhline(0, color="k", lw=0.6)
     ax.set(xlabel="wall restitution e_w at 0.1 m/s", ylabel="-<v_y> [mm/s]",
            title="Dilute drift against e_w (16 mm cell; dots: seeds)")
-    ax.grid(True, alpha=0.25)
-    ax.legend(fontsize=8)
-    png = save(fig, out / "calibrate_dilute.png")
+    ax.plot([], [], ".", color="grey", alpha=0.5, ms=3, label="one seed")
+    png = finish(fig, (ax,), note, out / "calibrate_dilute.png")
     lines = ["## The dilute drift against the wall restitution (16 mm cell, A = 7.5 mm, "
              "f = 5 Hz)", "",
              f"-<v_y> [mm/s] ± se over seeds; in brackets the seeds slower than "
@@ -107,47 +114,44 @@ def dilute_calibration(points: list[Point], out: Path) -> tuple[Path, list[str]]
             stuck = sum(abs(d) < STUCK_DRIFT for d in p.seed_drifts)
             cells.append(f"{mm(p.drift)} ± {mm(p.drift_se)} ({stuck}/{p.seeds})")
         lines.append(row((f"{x:g}", *cells)))
-    return png, lines + [""]
+    return png, lines + [""], []
 
 
-def figure2_calibration(series: Mapping[str, list[Point]], out: Path) -> tuple[Path, list[str]]:
-    """Fig 2 for each calibration candidate (CALIBRATION: label -> points), and Fig 2's three
+def figure2_calibration(series: Mapping[str, list[Point]], out: Path,
+                        note: str) -> tuple[Path, list[str], list]:
+    """Fig 2 for each calibration candidate (CALIBRATION: name -> points), and Fig 2's three
     numbers against the wall restitution e_w: what the calibration rests on."""
-    regimes = {label: Regimes.of(points) for label, points in series.items()}
-    walls = sorted((_wall_e(label), label) for label in series if _wall_e(label) is not None)
+    regimes = {name: Regimes.of(points) for name, points in series.items()}
+    walls = sorted((_wall_e(name), name) for name in series if _wall_e(name) is not None)
     plt = pyplot()
     fig, axes = plt.subplots(1, 4, figsize=(18, 4.4))
-    for label, points in series.items():
-        ax = axes[0] if _wall_e(label) is not None else axes[1]
+    for name, points in series.items():
+        ax = axes[0] if _wall_e(name) is not None else axes[1]
         pos = sorted((p for p in points if p.drift > 0), key=lambda p: p.phi)
         errorbar(ax, pos, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
-                 label=label, fmt="o-", ms=3)
-    for ax, title in zip(axes[:2], ("the wall restitution e_w (16 mm cell)",
+                 label=name, fmt="o-", ms=3)
+    for ax, title in zip(axes[:2], ("the wall restitution e_w (16 mm cell, Table I's spheres)",
                                     "the cell and the spheres, at e_w = 0.65")):
         ax.set(xscale="log", yscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
                title=f"Fig 2 against {title}")
         mark_regimes(ax)
-        ax.grid(True, which="both", alpha=0.25)
-        ax.legend(fontsize=7)
     es = [e for e, _ in walls]
-    r = [regimes[label] for _, label in walls]
+    r = [regimes[name] for _, name in walls]
     axes[2].errorbar(es, [x.dilute_slope for x in r], [x.dilute_slope_se for x in r], fmt="o-",
                      capsize=2, label="dilute slope (paper: flat)")
     axes[2].errorbar(es, [x.exponent for x in r], [x.exponent_se for x in r], fmt="s-",
                      capsize=2, label="cooperative exponent")
-    axes[2].axhspan(PAPER_EXPONENT[0] - 0.1, PAPER_EXPONENT[0] + 0.1, color="r", alpha=0.12,
-                    label="paper's exponent 0.6 +- 0.1")
-    axes[2].axhspan(-0.2, 0.2, color="grey", alpha=0.12, label="|slope| <= 0.2")
+    b, db = PAPER_EXPONENT
+    axes[2].axhspan(b - db, b + db, color="tab:orange", alpha=0.3,
+                    label=f"paper: cooperative exponent {b:g} ± {db:g}")
+    axes[2].axhspan(-db, db, color="grey", alpha=0.25, label=f"paper: dilute plateau (0 ± {db:g})")
     axes[2].set(xlabel="wall restitution e_w at 0.1 m/s", ylabel="exponent",
                 title="Fig 2's exponents against e_w")
-    axes[3].plot(es, [x.max_phi for x in r], "o-")
-    axes[3].axhspan(0.5, 0.7, color="r", alpha=0.12, label="paper: near 0.6")
+    axes[3].plot(es, [x.max_phi for x in r], "o-", label="twin")
+    axes[3].axhspan(0.5, 0.7, color="tab:orange", alpha=0.3, label="paper: near 0.6")
     axes[3].set(xlabel="wall restitution e_w at 0.1 m/s", ylabel="phi / phi_c of the maximum",
                 title="Fig 2's maximum against e_w", ylim=(0, 1.05))
-    for ax in axes[2:]:
-        ax.grid(True, alpha=0.25)
-        ax.legend(fontsize=7)
-    png = save(fig, out / "fig2_calibration.png")
+    png = finish(fig, axes, note, out / "fig2_calibration.png")
     lines = ["## Calibration: Fig 2 for each candidate reading of Table I", "",
              "Dilute slope: exponent of -<v_y> against phi/phi_c below "
              f"{DILUTE_END}; cooperative exponent: {DILUTE_END} to {JAMMING_START} (paper: "
@@ -157,15 +161,15 @@ def figure2_calibration(series: Mapping[str, list[Point]], out: Path) -> tuple[P
              *table(("candidate", "dilute slope", "-<v_y> of 1 sphere [mm/s]",
                      "cooperative exponent", "weighted", "maximum at phi/phi_c",
                      "-<v_y> at the maximum [mm/s]"), ())]
-    for label, points in series.items():
-        x = regimes[label]
+    for name, points in series.items():
+        x = regimes[name]
         one = min(points, key=lambda p: p.spheres)
-        lines.append(row((label, f"{x.dilute_slope:.2f} ± {x.dilute_slope_se:.2f}",
+        lines.append(row((name, f"{x.dilute_slope:.2f} ± {x.dilute_slope_se:.2f}",
                           f"{mm(one.drift)} ± {mm(one.drift_se)}",
                           f"{x.exponent:.2f} ± {x.exponent_se:.2f}",
                           f"{x.weighted_exponent:.2f} ± {x.weighted_exponent_se:.2f}",
                           f"{x.max_phi:.3g}", mm(x.max_drift))))
-    return png, lines + [""]
+    return png, lines + [""], []
 
 
 def _wall_e(label: str) -> float | None:

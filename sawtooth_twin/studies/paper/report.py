@@ -1,15 +1,21 @@
 # SPDX-License-Identifier: MIT
-"""``sawtooth-twin figures``: every figure whose sweep CSV exists, drawn, and ``summary.md``.
+"""``sawtooth-twin figures``: every figure whose sweep CSV exists, drawn, and ``summary.md``,
+which opens with the table of the paper's claims against the standard scene (``verdict.py``).
 
 PLOTS names each figure's spec (and CSV stem), the keys its seeds are pooled over and its
-drawing function; CALIBRATION the runs of each calibration candidate's Fig 2. A missing CSV is
-reported in summary.md and its figure skipped.
+drawing function; CALIBRATION the runs of each calibration candidate's Fig 2. Every drawing
+function takes the pooled points, the output folder and the note on its runs (seeds, run
+length, error bars: ``readings.run_note`` of its spec) and returns its PNG, its lines of
+summary.md and its checks of the paper's claims. A missing CSV is reported in summary.md and
+its figure skipped.
 """
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
+from ..spec import SCENE_AXIS, find_spec, load_spec
+from .amplitude import figure6, figure6_fine, figure6_peaks
 from .calibration import (
     calibration,
     dilute_calibration,
@@ -17,41 +23,56 @@ from .calibration import (
     integrator_check,
     undamped,
 )
-from .figures import figure2, figure4, figure5, figure6, figure6_fine, figure7, figure8
+from .fill import figure2, figure8
+from .readings import run_note
 from .runs import Run, load_runs, pool
+from .shift import figure7
+from .verdict import verdict_table
+from .walls import figure4, figure5
 
 PLOTS: Mapping[str, tuple[str, Sequence[str], Callable]] = {
     # figure: (spec and CSV stem, pooled keys, drawing function)
-    "fig2": ("fig2", ("particles.count",), figure2),
-    "fig8": ("fig2", ("particles.count",), figure8),
-    "fig4": ("fig4", ("channel.alpha_deg",), figure4),
-    "fig5": ("fig5", ("particles.fill",), figure5),
-    "fig6": ("fig6", ("particles.fill", "drive.amplitude"), figure6),
+    "fig2": ("fig2", (SCENE_AXIS, "particles.count"), figure2),
+    "fig8": ("fig2", (SCENE_AXIS, "particles.count"), figure8),
+    "fig4": ("fig4", (SCENE_AXIS, "channel.alpha_deg"), figure4),
+    "fig5": ("fig5", (SCENE_AXIS, "particles.fill"), figure5),
+    "fig6": ("fig6", (SCENE_AXIS, "particles.fill", "drive.amplitude"), figure6),
     "fig6_fine": ("fig6_fine", ("particles.fill", "drive.amplitude"), figure6_fine),
-    "fig7": ("fig7", ("channel.shift", "particles.count"), figure7),
-    "undamped": ("undamped", ("particles.count", "contacts.particle.gamma_n",
-                              "contacts.wall.restitution"), undamped),
+    "fig7": ("fig7", (SCENE_AXIS, "channel.shift", "particles.count"), figure7),
+    "undamped": ("undamped", (SCENE_AXIS, "particles.count"), undamped),
     "calibrate_width": ("calibrate_width", ("channel.passage_width", "channel.depth",
                                             "particles.count"),
                         calibration),
     "calibrate_dilute": ("calibrate_dilute", ("contacts.wall.restitution", "particles.count"),
                          dilute_calibration),
 }
+# Fig 6's maximum: the amplitude sweeps of the passage width and of the frequency
+PEAKS = (("fig6_width", ("channel.passage_width", "particles.fill", "drive.amplitude")),
+         ("fig6_frequency", ("drive.frequency", "particles.fill", "drive.amplitude")))
 # Fig 2 of each calibration candidate: label -> (CSV stem, {swept key: value} selecting its runs).
 # Labels starting "e_w = " form the wall series (16 mm cell, Table I's spheres).
 CALIBRATION: Mapping[str, tuple[str, Mapping[str, Any]]] = {
-    "e_w = 0.09, Table I literally (paper_table1)": ("fig2_table1", {}),
+    "e_w = 0.09, Table I literally (a)": ("fig2", {SCENE_AXIS: "paper_table1"}),
     "e_w = 0.3": ("calibrate_restitution", {"contacts.wall.restitution": 0.3}),
     "e_w = 0.5": ("calibrate_restitution", {"contacts.wall.restitution": 0.5}),
-    "e_w = 0.65, the standard": ("fig2", {}),
+    "e_w = 0.65, the wall a decade lower (b)": ("fig2", {SCENE_AXIS: "table1_wall_decade"}),
     "e_w = 0.8": ("calibrate_restitution", {"contacts.wall.restitution": 0.8}),
     "20 mm cell (h = 23.7 mm), e_w = 0.65": ("calibrate_others",
                                              {"channel.passage_width": 0.020}),
-    "spheres e = 0.9 (steel on steel), e_w = 0.65": ("calibrate_others",
-                                                     {"channel.passage_width": 0.016}),
-    "20 mm cell, Table I literally (the previous standard)": ("fig2_w20_table1", {}),
+    "spheres e = 0.9 at 0.1 m/s, e_w = 0.65": ("calibrate_others",
+                                               {"channel.passage_width": 0.016}),
+    "spheres gamma_n = 500 1/s (e = 0.89), e_w = 0.65: the standard (c)":
+        ("fig2", {SCENE_AXIS: "standard"}),
+    "20 mm cell, Table I literally (the standard before the wall's calibration)":
+        ("fig2_w20_table1", {}),
 }
-FIGURES = (*PLOTS, "fig2_calibration", "integrator_check")
+FIGURES = (*PLOTS, "fig6_maximum", "fig2_calibration", "integrator_check")
+INTRO = ("Written by `sawtooth-twin figures` from the sweep CSVs in this folder; -<v_y> is the "
+         "drift towards -y (the paper's direction), mean over seeds ± its standard error across "
+         "seeds. The three readings of Table I: (a) `paper_table1`, Table I literally; (b) "
+         "`table1_wall_decade`, the wall's damping a decade lower; (c) `standard`, both a decade "
+         "lower (README.md, \"Three readings\"). Open markers in the plots: some runs of that "
+         "point stopped at their cap before four laps.")
 
 
 def make_figures(data: str | Path, out: str | Path | None = None, *,
@@ -61,42 +82,65 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
     data = Path(data)
     out = Path(out) if out is not None else data
     out.mkdir(parents=True, exist_ok=True)
-    pngs, lines = [], ["# The paper's figures: the twin's numbers", "",
-                       "Written by `sawtooth-twin figures` from the sweep CSVs in this folder; "
-                       "-<v_y> is the drift towards -y (the paper's direction), mean over seeds "
-                       "± its standard error across seeds. Open markers in the plots: some runs "
-                       "of that point stopped at max_duration before four laps.", ""]
+    pngs, lines, checks = [], [], []
     cache: dict[str, tuple[list[Run], int]] = {}
+
+    def drawn(png: Path, part: list[str], found: list, stems: Sequence[str]) -> None:
+        pngs.append(png)
+        checks.extend(found)
+        runs = [r for stem in dict.fromkeys(stems) for r in _cached(cache, stem, data)[0]]
+        failed = sum(_cached(cache, stem, data)[1] for stem in dict.fromkeys(stems))
+        wall = sum(r.number("wall_time") + r.number("setup_time") for r in runs)
+        lines.extend(part + [f"- {len(runs)} runs ok, {failed} not ok; {wall / 60:.3g} min of "
+                             f"run time (one core) in {', '.join(f'{s}.csv' for s in dict.fromkeys(stems))}; "
+                             f"plot: [{png.name}]({png.name})", ""])
+
     for name in [n for n in (only or PLOTS) if n in PLOTS]:
         stem, keys, draw = PLOTS[name]
-        csv_path = data / f"{stem}.csv"
-        if not csv_path.exists():
-            lines += [f"## {name}: no {csv_path.name} (run `sawtooth-twin sweep {stem} --out "
-                      f"{csv_path}`)", ""]
+        if not (data / f"{stem}.csv").exists():
+            lines += [_missing(name, stem, data), ""]
             continue
-        runs, failed = _cached(cache, stem, data)
-        png, part = draw(pool(runs, keys), out)
-        pngs.append(png)
-        wall = sum(r.number("wall_time") + r.number("setup_time") for r in runs)
-        lines += part + [f"- {len(runs)} runs ok, {failed} not ok; {wall / 60:.3g} min of run "
-                         f"time (one core) in {csv_path.name}; plot: [{png.name}]({png.name})",
-                         ""]
+        drawn(*draw(pool(_cached(cache, stem, data)[0], keys), out, _note(stem)), (stem,))
+    stems = [stem for stem, _ in PEAKS]
+    if only is None or "fig6_maximum" in only:
+        if all((data / f"{s}.csv").exists() for s in stems):
+            (w, wk), (f, fk) = PEAKS
+            drawn(*figure6_peaks(pool(_cached(cache, w, data)[0], wk),
+                                 pool(_cached(cache, f, data)[0], fk), out,
+                                 _note(w)), stems)
+        else:
+            lines += [_missing("fig6_maximum", s, data) for s in stems
+                      if not (data / f"{s}.csv").exists()] + [""]
     if (only is None or "fig2_calibration" in only) and all(
             (data / f"{stem}.csv").exists() for stem, _ in CALIBRATION.values()):
         series = {label: pool([r for r in _cached(cache, stem, data)[0]
                                if all(r.values[k] == v for k, v in select.items())],
                               ("particles.count",))
                   for label, (stem, select) in CALIBRATION.items()}
-        png, part = figure2_calibration(series, out)
+        series = {label: points for label, points in series.items() if points}  # not yet run
+        note = "; ".join(dict.fromkeys(f"{stem}: {_note(stem)}"
+                                       for stem, _ in CALIBRATION.values()))
+        png, part, _ = figure2_calibration(series, out, note)
         pngs.append(png)
         lines += part + [f"- plot: [{png.name}]({png.name})", ""]
-    checks = [data / f"integrator_check_{m}.csv" for m in ("gear5", "verlet")]
-    if (only is None or "integrator_check" in only) and all(c.exists() for c in checks):
+    runs = [data / f"integrator_check_{m}.csv" for m in ("gear5", "verlet")]
+    if (only is None or "integrator_check" in only) and all(c.exists() for c in runs):
         gear5, verlet = (pool(load_runs("integrator_check", c)[0], ("particles.count",))
-                         for c in checks)
+                         for c in runs)
         lines += integrator_check(gear5, verlet)
-    (out / "summary.md").write_text("\n".join(lines))
-    return pngs, lines
+    text = ["# The paper's figures: the twin's numbers", "", INTRO, "",
+            *verdict_table(checks), "", *lines]
+    (out / "summary.md").write_text("\n".join(text))
+    return pngs, text
+
+
+def _note(stem: str) -> str:
+    return run_note(load_spec(find_spec(stem)))
+
+
+def _missing(name: str, stem: str, data: Path) -> str:
+    return (f"## {name}: no {stem}.csv (run `sawtooth-twin sweep {stem} --out "
+            f"{data / f'{stem}.csv'}`)")
 
 
 def _cached(cache: dict, stem: str, data: Path) -> tuple[list[Run], int]:

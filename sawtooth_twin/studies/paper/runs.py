@@ -58,7 +58,9 @@ class Point:
     sphere and simulated second after the warm-up; complete: runs that reached their laps (or
     their fixed duration); passage_width [m]; faces: FaceShare by face name, None when a run
     of the point lacks the per-face columns (a CSV from before they existed); seed_drifts:
-    each seed's -<v_y> [m/s]."""
+    each seed's -<v_y> [m/s]; kinetic_energy, kinetic_energy_se [J] per sphere;
+    gamma_in_window [-] (the signed angle in GAMMA_WINDOW) and its se; signed_counts: summed
+    histogram over SIGNED_GAMMA_BINS (None when a run lacks it; so are the others nan)."""
     values: dict
     phi: float
     spheres: int
@@ -76,6 +78,11 @@ class Point:
     passage_width: float
     faces: dict | None = None
     seed_drifts: tuple = ()
+    kinetic_energy: float = math.nan
+    kinetic_energy_se: float = math.nan
+    gamma_in_window: float = math.nan
+    gamma_in_window_se: float = math.nan
+    signed_counts: np.ndarray | None = field(default=None, repr=False)
 
 
 def load_runs(spec_name: str, csv_path: str | Path) -> tuple[list[Run], int]:
@@ -127,6 +134,11 @@ def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
         g90 = [r.number("gamma_over_90") for r in group]
         gamma_over_90, g90_se = _pooled(g90, [math.nan] * len(group))
         counts = np.sum([json.loads(r.row["gamma_histogram"]) for r in group], axis=0)
+        none = [math.nan] * len(group)
+        ke, ke_se = _pooled([r.number("kinetic_energy") for r in group], none)
+        window, window_se = _pooled([r.number("gamma_in_window") for r in group], none)
+        signed = None if any(not r.row.get("signed_gamma_histogram") for r in group) else \
+            np.sum([json.loads(r.row["signed_gamma_histogram"]) for r in group], axis=0)
         points.append(Point(
             values=dict(zip(keys, key)), phi=float(np.mean([r.phi for r in group])),
             spheres=int(group[0].row["spheres"]), seeds=len(group),
@@ -138,7 +150,9 @@ def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
             wall_rate=float(counts.sum() / sum(int(r.row["spheres"]) * r.observed
                                                for r in group)),
             passage_width=group[0].passage_width, faces=_face_shares(group, int(counts.sum())),
-            seed_drifts=tuple(-r.number("drift_speed") for r in group)))
+            seed_drifts=tuple(-r.number("drift_speed") for r in group),
+            kinetic_energy=ke, kinetic_energy_se=ke_se, gamma_in_window=window,
+            gamma_in_window_se=window_se, signed_counts=signed))
     return points
 
 
