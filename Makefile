@@ -47,13 +47,14 @@ bench: $(STAMP)
 bench-lammps: $(STAMP)
 	$(BIN)/python -m bench.lammps.run --profile
 
-# The paper's figures: every sweep of docs/reproduction/README.md, then the plots. Sweeps resume
-# from their CSVs, so with the committed CSVs this only redraws; delete them to recompute
-# (about 5 hours of one core, 2.5 hours with the two default workers; docs/reproduction/README.md).
+# The paper's figures: every sweep of docs/reproduction/README.md (each figure under the three
+# readings of Table I), then the plots. Sweeps resume from their CSVs, so with the committed CSVs
+# this only redraws; delete them to recompute (README.md there gives each sweep's run time).
 REPRO := docs/reproduction
+SWEEPS := fig2 fig4 fig5 fig6 fig6_width fig6_frequency fig7 undamped calibrate_restitution \
+	calibrate_others fig2_w20_table1 calibrate_width calibrate_dilute fig6_fine
 reproduce: $(STAMP)
-	for s in fig2 calibrate_restitution calibrate_others fig2_table1 fig2_w20_table1 \
-		calibrate_width calibrate_dilute fig4 fig5 fig6 fig6_fine fig7 undamped; do \
+	for s in $(SWEEPS); do \
 		$(BIN)/sawtooth-twin sweep $$s --out $(REPRO)/$$s.csv || exit 1; done
 	$(BIN)/sawtooth-twin sweep integrator_check --out $(REPRO)/integrator_check_gear5.csv
 	$(BIN)/sawtooth-twin sweep integrator_check --method verlet --dt 2e-4 \
