@@ -3,18 +3,20 @@
 #   .venv/bin/python docs/reproduction/orbit_sensitivity.py
 """1. A lone sphere at rest (no initial_speed) in the standard scene and under Table I's literal
 wall damping, four seeds: its side-wall contacts in 600 s. 2. A lone sphere under Table I read
-literally (fig2_table1's scene, initial_speed 0.1 m/s) with one change at a time: its drift from
-100 s to 300 s, four seeds."""
+literally (fig2's reading (a), initial_speed 0.1 m/s) with one change at a time: its drift from
+100 s to 300 s, four seeds. (A lone sphere has no sphere to collide with: the standard's and
+table1_wall_decade's spheres give it the same run.)"""
 
 from sawtooth_twin import Scene, Simulator
 from sawtooth_twin.studies.spec import apply_changes, load_spec
 
-spec = load_spec("config/sweeps/fig2_table1.yaml")
-literal = next(t.scene for t in spec.tasks() if dict(t.values)["particles.count"] == 1)
+spec = load_spec("config/sweeps/fig2.yaml")
+literal = next(t.scene for t in spec.tasks()
+               if dict(t.values) == {"scene": "paper_table1", "particles.count": 1})
 
 print("| lone sphere at rest (no initial_speed) | side-wall contacts in 600 s, seeds 0-3 |\n"
       "|---|---|")
-standard = load_spec("config/sweeps/fig2.yaml").base
+standard = spec.bases["standard"]
 for name, wall in (("standard (e_w = 0.65)", {}),
                    ("Table I literally (e_w = 0.09)",
                     {"contacts.wall": {"k_n": 1.0e4, "gamma_n": 1.3e4}})):
@@ -29,7 +31,7 @@ for name, wall in (("standard (e_w = 0.65)", {}),
     print(f"| {name} | " + ", ".join(map(str, counts)) + " |", flush=True)
 print()
 
-VARIANTS = {"Table I literally, as in fig2_table1": {},
+VARIANTS = {"Table I literally, as in fig2's reading (a)": {},
             "wall damping halved": {"contacts.wall.gamma_n": 6.5e3},
             "sliding friction (mu_s 0.2, mu_d 0.15)": {"base.mu_s": 0.2, "base.mu_d": 0.15},
             "depth 22 mm": {"channel.depth": 0.022},
