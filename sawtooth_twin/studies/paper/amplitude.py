@@ -23,6 +23,7 @@ WIDTH = "channel.passage_width"
 FREQUENCY = "drive.frequency"
 NEAR_HALF = 2.5e-3  # [m] "approximately half the width of the passage": within fig6's step
 STANDARD_WIDTH = 0.016  # [m] the standard cell's passage (fig6_frequency runs in it)
+STEP = 1.25e-3  # [m] fig6_width's amplitude step: where a maximum can be placed
 
 
 def amplitude(p: Point) -> float:
@@ -103,7 +104,7 @@ def figure6(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
                 f"a local maximum near A = w/2 = {half:g} mm (here within "
                 f"{1e3 * NEAR_HALF:g} mm, fig6's step)",
                 f"maximum at {1e3 * at:g} mm" + ("" if local else " (end of the grid)"),
-                local and abs(1e3 * at - half) <= 1e3 * NEAR_HALF, "fig6_maximum"))
+                bool(local and abs(1e3 * at - half) <= 1e3 * NEAR_HALF), "fig6_maximum"))
         growing = [fill for fill in fills if grows(peaks[STANDARD, fill][0])]
         checks.append(Check("Fig 6, growth with A", "only in the cooperative regime does the "
                             "speed grow systematically with the amplitude",
@@ -210,27 +211,33 @@ def figure6_peaks(width: list[Point], frequency: list[Point], out: Path,
                             label=f"fixed A f through 5 Hz ({_phi(width, fill):.2g})")
                     ax.plot(f, a5 * (5.0 / f) ** 2, "-.", color=f"C{j}", lw=1,
                             label=f"fixed A f^2 through 5 Hz ({_phi(width, fill):.2g})")
-    for (key, fill, v), (a, local, series) in sorted(at.items(), key=lambda kv: (kv[0][1],
-                                                                                   kv[0][0],
-                                                                                   kv[0][2])):
-        w = v if key == "w" else STANDARD_WIDTH
-        f = 5.0 if key == "w" else v
-        top = max(series, key=lambda p: p.drift)
-        lines.append(row((f"{series[0].phi:.2g}", f"{1e3 * w:g}", f"{f:g}",
-                          f"{1e3 * a:g}" + ("" if local else " (grid's end)"), f"{0.5e3 * w:g}",
-                          f"{1e3 * a * f:.3g}", f"{a * (2 * math.pi * f) ** 2:.3g}",
-                          f"{mm(top.drift)} ± {mm(top.drift_se)}")))
+    for fill in fills:  # each width at 5 Hz, then the other frequencies in the 16 mm cell
+        for key, v in [("w", w) for w in widths] + [("f", f) for f in sorted(by_f) if f != 5.0]:
+            if (key, fill, v) not in at:
+                continue
+            a, local, series = at[key, fill, v]
+            w, f = (v, 5.0) if key == "w" else (STANDARD_WIDTH, v)
+            top = max(series, key=lambda p: p.drift)
+            lines.append(row((f"{series[0].phi:.2g}", f"{1e3 * w:g}", f"{f:g}",
+                              f"{1e3 * a:g}" + ("" if local else " (grid's end)"),
+                              f"{0.5e3 * w:g}", f"{1e3 * a * f:.3g}",
+                              f"{a * (2 * math.pi * f) ** 2:.3g}",
+                              f"{mm(top.drift)} ± {mm(top.drift_se)}")))
     png = finish(fig, axes.ravel(), note, out / "fig6_maximum.png")
     checks = []
     for fill in fills:
-        pts = [(v, at["w", fill, v][0]) for v in widths if ("w", fill, v) in at]
-        if len(pts) >= 2:
-            slope = np.polyfit([v for v, _ in pts], [a for _, a in pts], 1)[0]
-            checks.append(Check(
-                f"Fig 6, the maximum against w (phi/phi_c = {_phi(width, fill):.2g})",
-                "at A = w/2: moves 0.5 mm per mm of passage width",
-                f"moves {slope:.2f} mm per mm (w = {1e3 * widths[0]:g}-{1e3 * widths[-1]:g} mm)",
-                abs(slope - 0.5) <= 0.25, "fig6_width"))
+        pts = [(v, *at["w", fill, v][:2]) for v in widths if ("w", fill, v) in at]
+        if len(pts) < 2:
+            continue
+        slope = np.polyfit([v for v, _, _ in pts], [a for _, a, _ in pts], 1)[0]
+        near = all(local and abs(a - v / 2) <= STEP for v, a, local in pts)
+        checks.append(Check(
+            f"Fig 6, the maximum against w (phi/phi_c = {_phi(width, fill):.2g})",
+            f"a local maximum at A = w/2 in every cell (here within {1e3 * STEP:g} mm, the "
+            "grid's step)", "at " + ", ".join(f"{1e3 * a:g}" + ("" if local else " (end)")
+                                              for _, a, local in pts)
+            + f" mm for w = {', '.join(f'{1e3 * v:g}' for v, _, _ in pts)} mm (moves "
+              f"{slope:.2f} mm per mm; w/2: 0.5)", near, "fig6_width"))
     return png, lines + [""], checks
 
 

@@ -212,3 +212,50 @@ def _duration_summary(s: str, timed: list[Point], base: float, top: Point) -> tu
             f"{first.phi:.3g}" if first else "none",
             f"{ratio:.2f} at {peak.phi:.3g}" if math.isfinite(ratio) else "n/a",
             f"{ratio ** (HERTZ_SPEED_EXPONENT / 2):.3f}x" if math.isfinite(ratio) else "n/a")
+
+
+def figure2_ghosts(ghosts: list[Point], fig2: list[Point], out: Path,
+                   note: str) -> tuple[Path, list[str], list[Check]]:
+    """The standard's dilute drift with and without sphere-sphere contacts (fig2_ghosts: the
+    spheres pass through each other), and how often a sphere meets another in fig2's runs: what
+    makes the dilute drift grow with the fill."""
+    ghosts = _sorted(ghosts)
+    real = [p for p in _sorted(by_reading(fig2).get(STANDARD, []))
+            if p.phi <= ghosts[-1].phi * (1 + 1e-9)]
+    plt = pyplot()
+    fig, (ax, rate) = plt.subplots(1, 2, figsize=(13, 5.2))
+    for ps, text, st in ((real, label(STANDARD), STYLE[STANDARD]),
+                         (ghosts, "(c) without sphere-sphere contacts", {"color": "tab:purple",
+                                                                         "marker": "D"})):
+        errorbar(ax, ps, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
+                 label=text, ls="-", ms=4, **st)
+    ax.hlines(1e3 * np.mean([p.drift for p in ghosts]), ghosts[0].phi, DILUTE_END,
+              color="tab:orange", lw=2, label="paper: flat below 0.08 (drawn at the mean "
+                                              "without contacts)")
+    rate.plot([p.phi for p in real], [p.pair_rate for p in real], "o-", color="k",
+              label="sphere-sphere collisions per sphere and second")
+    rate.plot([p.phi for p in real], [p.wall_rate for p in real], "s--", color="tab:blue",
+              label="side-wall collisions per sphere and second")
+    ax.set(xscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
+           title="the dilute drift with and without collisions between spheres (5 Hz, 7.5 mm)")
+    rate.set(xscale="log", yscale="log", xlabel="phi / phi_c", ylabel="collisions [1/s]",
+             title="how often a sphere collides, in fig2's standard runs")
+    for a in (ax, rate):
+        mark_regimes(a, label=a is ax)
+    png = finish(fig, (ax, rate), note, out / "fig2_ghosts.png")
+    b_real, se_real = line_fit(real, 0.0, DILUTE_END)
+    b_ghost, se_ghost = line_fit(ghosts, 0.0, DILUTE_END)
+    cells = {p.spheres: p for p in real}
+    lines = ["## Fig 2's dilute regime with and without sphere-sphere contacts (standard scene)",
+             "", f"{note}.", "",
+             *table(("spheres", "phi/phi_c", "-<v_y> [mm/s]", "without contacts [mm/s]",
+                     "sphere-sphere collisions per sphere and second", "side-wall ones"),
+                    ((g.spheres, f"{g.phi:.3g}",
+                      f"{mm(cells[g.spheres].drift)} ± {mm(cells[g.spheres].drift_se)}"
+                      if g.spheres in cells else "", f"{mm(g.drift)} ± {mm(g.drift_se)}",
+                      f"{cells[g.spheres].pair_rate:.3g}" if g.spheres in cells else "",
+                      f"{cells[g.spheres].wall_rate:.3g}" if g.spheres in cells else "")
+                     for g in ghosts)), "",
+             f"- dilute slope (below {DILUTE_END:g}): {pm(b_real, se_real)} with the contacts, "
+             f"{pm(b_ghost, se_ghost)} without", ""]
+    return png, lines, []

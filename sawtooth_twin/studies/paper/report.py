@@ -23,7 +23,7 @@ from .calibration import (
     integrator_check,
     undamped,
 )
-from .fill import figure2, figure8
+from .fill import figure2, figure2_ghosts, figure8
 from .readings import run_note
 from .runs import Run, load_runs, pool
 from .shift import figure7
@@ -66,7 +66,7 @@ CALIBRATION: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     "20 mm cell, Table I literally (the standard before the wall's calibration)":
         ("fig2_w20_table1", {}),
 }
-FIGURES = (*PLOTS, "fig6_maximum", "fig2_calibration", "integrator_check")
+FIGURES = (*PLOTS, "fig2_ghosts", "fig6_maximum", "fig2_calibration", "integrator_check")
 INTRO = ("Written by `sawtooth-twin figures` from the sweep CSVs in this folder; -<v_y> is the "
          "drift towards -y (the paper's direction), mean over seeds ± its standard error across "
          "seeds. The three readings of Table I: (a) `paper_table1`, Table I literally; (b) "
@@ -101,6 +101,11 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
             lines += [_missing(name, stem, data), ""]
             continue
         drawn(*draw(pool(_cached(cache, stem, data)[0], keys), out, _note(stem)), (stem,))
+    if (only is None or "fig2_ghosts" in only) and all(
+            (data / f"{s}.csv").exists() for s in ("fig2_ghosts", "fig2")):
+        drawn(*figure2_ghosts(pool(_cached(cache, "fig2_ghosts", data)[0], ("particles.count",)),
+                              pool(_cached(cache, "fig2", data)[0], PLOTS["fig2"][1]), out,
+                              _note("fig2_ghosts")), ("fig2_ghosts",))
     stems = [stem for stem, _ in PEAKS]
     if only is None or "fig6_maximum" in only:
         if all((data / f"{s}.csv").exists() for s in stems):

@@ -55,7 +55,8 @@ class Point:
     """A grid point with its seeds pooled. drift, drift_se [m/s] (-v_y); contact_duration,
     contact_duration_se [s]; gamma_over_90 [-] and its se; gamma_counts: summed histogram over
     GAMMA_BINS; contact_count: finished collisions per seed; wall_rate: side-wall collisions per
-    sphere and simulated second after the warm-up; complete: runs that reached their laps (or
+    sphere and simulated second after the warm-up; pair_rate: sphere-sphere collisions per
+    sphere and simulated second (each collision counts for both spheres); complete: runs that reached their laps (or
     their fixed duration); passage_width [m]; faces: FaceShare by face name, None when a run
     of the point lacks the per-face columns (a CSV from before they existed); seed_drifts:
     each seed's -<v_y> [m/s]; kinetic_energy, kinetic_energy_se [J] per sphere;
@@ -77,6 +78,7 @@ class Point:
     wall_rate: float
     passage_width: float
     faces: dict | None = None
+    pair_rate: float = math.nan
     seed_drifts: tuple = ()
     kinetic_energy: float = math.nan
     kinetic_energy_se: float = math.nan
@@ -151,6 +153,8 @@ def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
                                                for r in group)),
             passage_width=group[0].passage_width, faces=_face_shares(group, int(counts.sum())),
             seed_drifts=tuple(-r.number("drift_speed") for r in group),
+            pair_rate=float(2 * np.nansum([r.number("contact_count") for r in group])
+                            / sum(int(r.row["spheres"]) * r.observed for r in group)),
             kinetic_energy=ke, kinetic_energy_se=ke_se, gamma_in_window=window,
             gamma_in_window_se=window_se, signed_counts=signed))
     return points
