@@ -4,7 +4,7 @@
 # a decade lower: table1_wall_decade).
 # The paper matched its constants to "a steel sphere bouncing of a steel plate (respectively a
 # plexiglass plate for the particle wall collisions)" and calls its spheres "comparatively
-# elastic". Read literally Table I gives e = 0.39 between spheres and e_w = 0.09 at the wall
+# elastic". Read literally Table I gives e = 0.38 between spheres and e_w = 0.09 at the wall
 # (0.1 m/s): neither bounce looks like that. One decade lower on both:
 # Spheres: gamma_n = 5e2 1/s, e = 0.92 / 0.89 / 0.86 at 0.02 / 0.1 / 0.4 m/s (steel on steel).
 # Walls: gamma_nw = 1.3e3 1/s, given by its restitution: e_w = 0.65 at 0.1 m/s (0.73 / 0.58

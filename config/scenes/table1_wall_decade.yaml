@@ -2,7 +2,7 @@
 # lower, the spheres' as printed. The twin's standard scene until issue 27.
 # Walls: gamma_nw = 1.3e4 1/s read as 1.3e3 1/s, given by its restitution: e_w = 0.65 at
 # 0.1 m/s (0.73 / 0.58 at 0.02 / 0.4 m/s; gamma_nw = 1298 1/s, 1.3e3 to 0.1 %).
-# Spheres: Table I as printed, gamma_n = 5e3 1/s: e = 0.48 / 0.39 / 0.31 at 0.02 / 0.1 / 0.4
+# Spheres: Table I as printed, gamma_n = 5e3 1/s: e = 0.48 / 0.38 / 0.31 at 0.02 / 0.1 / 0.4
 # m/s, less elastic than the wall. The calibration sweeps of docs/reproduction ran on it.
 # Geometry and everything else: as the standard scene.
 seed: 0

@@ -1,7 +1,7 @@
 # The calibration's other two candidates at the calibrated wall (e_w = 0.65 at 0.1 m/s): the
 # 20 mm cell (depth 23.7 mm, 21 spheres per cell too; the twin's cell before the wall was
 # calibrated) with Table I's spheres, and the 16 mm cell with steel-on-steel spheres
-# (e = 0.9 at 0.1 m/s instead of Table I's 0.39; the standard's spheres have 0.89).
+# (e = 0.9 at 0.1 m/s instead of Table I's 0.38; the standard's spheres have 0.89).
 # Compared with fig2's reading (b), table1_wall_decade, on which these ran.
 #   sawtooth-twin sweep calibrate_others --out docs/reproduction/calibrate_others.csv
 name: calibrate_others
