@@ -115,7 +115,7 @@ def figure5(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
                     label="paper" if i == 0 else "_nolegend_")
     bars.set_xticks(range(len(fills)), [f"{p.phi:.3g}" for p in readings[next(iter(readings))]])
     bars.set(xlabel="phi / phi_c", ylabel="share moving with the drift [%]", ylim=(0, 100),
-             title="the share: v_y < 0 (folded gamma > 90), and the signed window")
+             title="moving with the drift: v_y < 0, and in the window")
     png = finish(fig, axes, note, out / "fig5_gamma_distribution.png")
     lines = ["## Fig 5: post-collision angle gamma (A = 7.5 mm, f = 6.4 Hz)", "", f"{note}.", "",
              f"gamma: the direction a sphere leaves a side wall in, from +y (against the "
