@@ -181,8 +181,10 @@ def _wall_e(label: str) -> float | None:
 def integrator_check(gear5: list[Point], verlet: list[Point]) -> list[str]:
     """The figures' fast integrator against the paper's, fill by fill (no plot)."""
     lines = ["## The figures' integrator (verlet, 2e-4 s) against the paper's (gear5, 1e-5 s)",
-             "", *table(("spheres", "-<v_y> gear5 [mm/s]", "verlet", "difference / se",
-                         "collision duration gear5 [ms]", "verlet"), ())]
+             "", "On integrator_check's scene, reading (b) (the standard when it was run); five "
+             "fills of Fig 2, 150 s each, four seeds.", "",
+             *table(("spheres", "-<v_y> gear5 [mm/s]", "verlet", "difference / se",
+                     "collision duration gear5 [ms]", "verlet"), ())]
     by = {p.values["particles.count"]: p for p in verlet}
     for g in sorted(gear5, key=lambda p: p.spheres):
         v = by.get(g.values["particles.count"])

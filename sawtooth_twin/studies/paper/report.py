@@ -28,7 +28,7 @@ from .readings import run_note
 from .runs import Run, load_runs, pool
 from .shift import figure7
 from .verdict import verdict_table
-from .walls import figure4, figure5
+from .walls import figure4, figure5, figure5_wall
 
 PLOTS: Mapping[str, tuple[str, Sequence[str], Callable]] = {
     # figure: (spec and CSV stem, pooled keys, drawing function)
@@ -66,7 +66,8 @@ CALIBRATION: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     "20 mm cell, Table I literally (the standard before the wall's calibration)":
         ("fig2_w20_table1", {}),
 }
-FIGURES = (*PLOTS, "fig2_ghosts", "fig6_maximum", "fig2_calibration", "integrator_check")
+FIGURES = (*PLOTS, "fig5_wall", "fig2_ghosts", "fig6_maximum", "fig2_calibration",
+           "integrator_check")
 INTRO = ("Written by `sawtooth-twin figures` from the sweep CSVs in this folder; -<v_y> is the "
          "drift towards -y (the paper's direction), mean over seeds ± its standard error across "
          "seeds. The three readings of Table I: (a) `paper_table1`, Table I literally; (b) "
@@ -101,6 +102,12 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
             lines += [_missing(name, stem, data), ""]
             continue
         drawn(*draw(pool(_cached(cache, stem, data)[0], keys), out, _note(stem)), (stem,))
+    if (only is None or "fig5_wall" in only) and all(
+            (data / f"{s}.csv").exists() for s in ("fig5_wall", "fig5")):
+        drawn(*figure5_wall(pool(_cached(cache, "fig5_wall", data)[0],
+                                 ("contacts.wall.restitution", "particles.fill")),
+                            pool(_cached(cache, "fig5", data)[0], PLOTS["fig5"][1]), out,
+                            _note("fig5_wall")), ("fig5_wall",))
     if (only is None or "fig2_ghosts" in only) and all(
             (data / f"{s}.csv").exists() for s in ("fig2_ghosts", "fig2")):
         drawn(*figure2_ghosts(pool(_cached(cache, "fig2_ghosts", data)[0], ("particles.count",)),

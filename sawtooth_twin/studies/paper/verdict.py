@@ -12,19 +12,31 @@ from .figures import Check
 # Check.cause -> why the standard differs from the paper there, and the run that backs it
 # (docs/reproduction/README.md has each in full)
 CAUSES: Mapping[str, str] = {
-    "fig2_dilute": "TODO",
-    "fig2_exponent": "TODO",
-    "fig2_maximum": "TODO",
-    "fig8": "TODO",
-    "kinetic_energy": "TODO",
-    "fig4": "TODO",
-    "fig5": "TODO",
-    "fig6_maximum": "TODO",
-    "fig6_growth": "TODO",
-    "fig6_width": "TODO",
-    "fig7_gain": "TODO",
-    "fig7_flat": "TODO",
-    "undamped": "TODO",
+    "fig2_dilute": "collisions between spheres: with the sphere-sphere contacts switched off the "
+                   "dilute drift is flat (fig2_ghosts, below); the twin's spheres meet each other "
+                   "often enough below 0.08 to speed the drift up, where the paper takes such "
+                   "collisions to be rare",
+    "fig2_exponent": "the cooperative curve is not one power law (the local exponents of the Fig 2 "
+                     "table), so the fitted number depends on how the fit weighs its two halves",
+    "fig2_maximum": "the maximum lies between two grid fills (the Fig 2 table has both speeds)",
+    "fig8": "the contacts lengthen only near full packing (the Fig 8 table)",
+    "kinetic_energy": "the channel locks solid towards full packing: the spheres stand nearly "
+                      "still in the container frame, where the energy falls about 25 % only at the "
+                      "start of the jamming regime, while in the lab frame it rises "
+                      "(kinetic_energy_frames.py, README.md); the paper names neither its fills "
+                      "nor its frame",
+    "fig4": "see README.md, Fig 4",
+    "fig5": "which contacts count as collisions, and the wall's restitution, which the paper does "
+            "not give: counting only contacts shorter than 12 ms (gamma_by_contact_duration.py) or "
+            "a more elastic wall (fig5_wall) raises the shares (README.md, Fig 5)",
+    "fig6_maximum": "the passage width does not set the maximum: across 14-20 mm cells it stays "
+                    "put (fig6_width, below)",
+    "fig6_growth": "see README.md, Fig 6",
+    "fig6_width": "the passage width does not set the maximum (fig6_width, below)",
+    "fig7_gain": "the unshifted channel is already fast near the drift maximum, so the gain "
+                 "shrinks there (the Fig 7 table)",
+    "fig7_flat": "see README.md, Fig 7",
+    "undamped": "see README.md, Without dissipation",
 }
 
 

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 """The side-wall figures under the three readings of Table I: Fig 4 (the drift against the
 tooth asymmetry alpha) and Fig 5 (the direction a sphere leaves a side wall in, on the paper's
-signed 0-360 deg scale with its caption's window, and the share moving with the drift)."""
+signed 0-360 deg scale with its caption's window, and the share moving with the drift), and
+Fig 5's share against the wall's restitution (fig5_wall)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -11,6 +12,7 @@ import numpy as np
 from ...engine.geometry import FACES
 from ...engine.observables import GAMMA_WINDOW, SIGNED_GAMMA_BINS
 from ..markdown import table
+from ..spec import scene_data
 from ..plotting import pyplot
 from .figures import Check, errorbar, finish, mm, pct
 from .readings import STANDARD, STYLE, by_reading, label, tag
@@ -144,3 +146,41 @@ def figure5(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
                     f"{lo:g}-{hi:g} deg", _agrees(p.gamma_over_90, p.phi), "fig5")
               for p in std]
     return png, lines, checks
+
+
+WALL = "contacts.wall.restitution"
+
+
+def figure5_wall(points: list[Point], fig5: list[Point], out: Path,
+                 note: str) -> tuple[Path, list[str], list[Check]]:
+    """Fig 5's share moving with the drift against the wall's restitution e_w (fig5_wall), with
+    fig5's standard runs at the standard's e_w; the paper's shares marked."""
+    standard = by_reading(fig5).get(STANDARD, [])
+    e_standard = scene_data(STANDARD)["contacts"]["wall"]["restitution"]  # given at 0.1 m/s
+    fills = sorted({p.values["particles.fill"] for p in points})
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    rows = []
+    for k, fill in enumerate(fills):
+        series = sorted([(p.values[WALL], p) for p in points if p.values["particles.fill"] == fill]
+                        + [(e_standard, p) for p in standard
+                           if p.values["particles.fill"] == fill], key=lambda e: e[0])
+        ax.errorbar([e for e, _ in series], [100 * p.gamma_over_90 for _, p in series],
+                    [100 * p.gamma_over_90_se for _, p in series], fmt="o-", capsize=2,
+                    color=f"C{k}", label=f"phi/phi_c = {series[0][1].phi:.3g}")
+        ax.axhline(100 * _paper(series[0][1].phi)[0], color=f"C{k}", ls=":", lw=1.5,
+                   label=f"paper at {series[0][1].phi:.3g}: {_paper(series[0][1].phi)[1]}")
+        rows += [(f"{p.phi:.3g}", f"{e:g}" + (" (the standard, fig5)" if e == e_standard
+                                             else ""),
+                  f"{pct(p.gamma_over_90)} ± {pct(p.gamma_over_90_se)}", _paper(p.phi)[1])
+                 for e, p in series]
+    ax.set(xlabel="wall restitution e_w at 0.1 m/s",
+           ylabel="v_y < 0 after a side-wall contact [%]",
+           title="Fig 5's share against the wall's restitution (6.4 Hz, 7.5 mm)")
+    png = finish(fig, (ax,), note, out / "fig5_wall.png")
+    lines = ["## Fig 5's share against the wall's restitution (standard scene, 6.4 Hz)", "",
+             f"{note}.", "",
+             *table(("phi/phi_c", "e_w at 0.1 m/s", "v_y < 0 (gamma > 90 deg)", "paper"), rows),
+             ""]
+    return png, lines, []
+
