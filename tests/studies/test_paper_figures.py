@@ -25,7 +25,7 @@ from sawtooth_twin.studies.paper.readings import OPEN_LABEL, label, restitutions
 from sawtooth_twin.studies.paper.report import CALIBRATION, PLOTS, make_figures
 from sawtooth_twin.studies.paper.runs import Point, load_runs, pool
 from sawtooth_twin.studies.paper.verdict import CAUSES, verdict_table
-from sawtooth_twin.studies.paper.walls import figure5
+from sawtooth_twin.studies.paper.walls import figure5, figure5_wall
 from sawtooth_twin.studies.plotting import pyplot
 from sawtooth_twin.studies.protocol import run_one
 from sawtooth_twin.studies.spec import SCENE_AXIS, load_spec
@@ -213,6 +213,23 @@ def test_figure_5_on_the_signed_scale_with_the_faces(small_sweep, points, tmp_pa
                                                                      or "(c)" in line)]
     assert len(shares) == 6  # a row per fill and reading
     assert [c.figure.split(",")[0] for c in checks] == ["Fig 5"] * 3
+
+
+def test_figure_5_wall_puts_the_standard_at_its_own_restitution(points, tmp_path):
+    fives = [replace(p, values={**p.values, "particles.fill": p.spheres / 42}) for p in points]
+    std = [p for p in fives if p.values[SCENE_AXIS] == "standard"]
+    swept = [replace(p, values={"contacts.wall.restitution": e, "particles.fill":
+                                p.values["particles.fill"]}, gamma_over_90=share)
+             for p in std for e, share in ((0.5, 0.25), (0.9, 0.75))]
+    png, lines, checks = figure5_wall(swept, fives, tmp_path, "note")
+    assert png.stat().st_size > 10_000 and checks == []
+    rows = [line for line in lines if line.startswith("| 0.")]
+    assert len(rows) == 3 * len(std)  # e_w = 0.5, the standard's 0.65 (from its scene), 0.9
+    for p in std:
+        mine = [r for r in rows if r.startswith(f"| {p.phi:.3g} |")]
+        assert [r.split(" | ")[1] for r in mine] == ["0.5", "0.65 (the standard, fig5)", "0.9"]
+        assert mine[0].split(" | ")[2].startswith("25.0 %")
+        assert mine[1].split(" | ")[2].startswith(f"{100 * p.gamma_over_90:.1f} %")
 
 
 def test_figure_5_renders_from_a_csv_without_the_newer_columns(small_sweep, tmp_path):

@@ -68,9 +68,10 @@ def by_reading(points: Sequence[Point]) -> dict[str, list[Point]]:
                                                     else len(order), kv[0])))
 
 
-def run_note(spec: SweepSpec) -> str:
-    """What a plot's points are: seeds, run length, what is left out, the error bars."""
-    seeds = spec.seeds or ()
+def run_note(spec: SweepSpec, seeds: Sequence[int] | None = None) -> str:
+    """What a plot's points are: seeds (``seeds``, those the runs have, else the spec's), run
+    length, what is left out, the error bars."""
+    seeds = seeds or spec.seeds or ()
     which = (f"{len(seeds)} seeds ({seeds[0]}-{seeds[-1]})" if len(seeds) > 1
              else f"seed {seeds[0]}" if seeds else "the scene's seed")
     n = spec.length

@@ -26,7 +26,7 @@ from .calibration import (
 from .fill import figure2, figure2_ghosts, figure8
 from .readings import run_note
 from .runs import Run, load_runs, pool
-from .shift import figure7
+from .shift import figure7, figure7_ghosts
 from .verdict import verdict_table
 from .walls import figure4, figure5, figure5_wall
 
@@ -46,7 +46,7 @@ PLOTS: Mapping[str, tuple[str, Sequence[str], Callable]] = {
     "calibrate_dilute": ("calibrate_dilute", ("contacts.wall.restitution", "particles.count"),
                          dilute_calibration),
 }
-# Fig 6's maximum: the amplitude sweeps of the passage width and of the frequency
+# Fig 6's maximum: the amplitude sweeps of the passage width and (optional) of the frequency
 PEAKS = (("fig6_width", ("channel.passage_width", "particles.fill", "drive.amplitude")),
          ("fig6_frequency", ("drive.frequency", "particles.fill", "drive.amplitude")))
 # Fig 2 of each calibration candidate: label -> (CSV stem, {swept key: value} selecting its runs).
@@ -66,7 +66,7 @@ CALIBRATION: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     "20 mm cell, Table I literally (the standard before the wall's calibration)":
         ("fig2_w20_table1", {}),
 }
-FIGURES = (*PLOTS, "fig5_wall", "fig2_ghosts", "fig6_maximum", "fig2_calibration",
+FIGURES = (*PLOTS, "fig5_wall", "fig7_ghosts", "fig2_ghosts", "fig6_maximum", "fig2_calibration",
            "integrator_check")
 INTRO = ("Written by `sawtooth-twin figures` from the sweep CSVs in this folder; -<v_y> is the "
          "drift towards -y (the paper's direction), mean over seeds ± its standard error across "
@@ -92,37 +92,44 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
         runs = [r for stem in dict.fromkeys(stems) for r in _cached(cache, stem, data)[0]]
         failed = sum(_cached(cache, stem, data)[1] for stem in dict.fromkeys(stems))
         wall = sum(r.number("wall_time") + r.number("setup_time") for r in runs)
+        csvs = ", ".join(f"{s}.csv" for s in dict.fromkeys(stems))
         lines.extend(part + [f"- {len(runs)} runs ok, {failed} not ok; {wall / 60:.3g} min of "
-                             f"run time (one core) in {', '.join(f'{s}.csv' for s in dict.fromkeys(stems))}; "
-                             f"plot: [{png.name}]({png.name})", ""])
+                             f"run time (one core) in {csvs}; plot: [{png.name}]({png.name})",
+                             ""])
 
     for name in [n for n in (only or PLOTS) if n in PLOTS]:
         stem, keys, draw = PLOTS[name]
         if not (data / f"{stem}.csv").exists():
             lines += [_missing(name, stem, data), ""]
             continue
-        drawn(*draw(pool(_cached(cache, stem, data)[0], keys), out, _note(stem)), (stem,))
+        drawn(*draw(pool(_cached(cache, stem, data)[0], keys), out, _note(stem, cache, data)),
+              (stem,))
     if (only is None or "fig5_wall" in only) and all(
             (data / f"{s}.csv").exists() for s in ("fig5_wall", "fig5")):
         drawn(*figure5_wall(pool(_cached(cache, "fig5_wall", data)[0],
                                  ("contacts.wall.restitution", "particles.fill")),
                             pool(_cached(cache, "fig5", data)[0], PLOTS["fig5"][1]), out,
-                            _note("fig5_wall")), ("fig5_wall",))
+                            _note("fig5_wall", cache, data)), ("fig5_wall",))
+    if (only is None or "fig7_ghosts" in only) and all(
+            (data / f"{s}.csv").exists() for s in ("fig7_ghosts", "fig7")):
+        drawn(*figure7_ghosts(pool(_cached(cache, "fig7_ghosts", data)[0], ("particles.count",)),
+                              pool(_cached(cache, "fig7", data)[0], PLOTS["fig7"][1]),
+                              load_spec(find_spec("fig7_ghosts")).fixed["channel.shift"], out,
+                              _note("fig7_ghosts", cache, data)), ("fig7_ghosts",))
     if (only is None or "fig2_ghosts" in only) and all(
             (data / f"{s}.csv").exists() for s in ("fig2_ghosts", "fig2")):
         drawn(*figure2_ghosts(pool(_cached(cache, "fig2_ghosts", data)[0], ("particles.count",)),
                               pool(_cached(cache, "fig2", data)[0], PLOTS["fig2"][1]), out,
-                              _note("fig2_ghosts")), ("fig2_ghosts",))
-    stems = [stem for stem, _ in PEAKS]
-    if only is None or "fig6_maximum" in only:
-        if all((data / f"{s}.csv").exists() for s in stems):
-            (w, wk), (f, fk) = PEAKS
+                              _note("fig2_ghosts", cache, data)), ("fig2_ghosts",))
+    if only is None or "fig6_maximum" in only:  # the frequency sweep is optional
+        (w, wk), (f, fk) = PEAKS
+        stems = [s for s in (w, f) if (data / f"{s}.csv").exists()]
+        missing = [_missing("fig6_maximum", s, data) for s in (w, f) if s not in stems]
+        lines += missing + [""] * bool(missing)
+        if w in stems:
             drawn(*figure6_peaks(pool(_cached(cache, w, data)[0], wk),
-                                 pool(_cached(cache, f, data)[0], fk), out,
-                                 _note(w)), stems)
-        else:
-            lines += [_missing("fig6_maximum", s, data) for s in stems
-                      if not (data / f"{s}.csv").exists()] + [""]
+                                 pool(_cached(cache, f, data)[0], fk) if f in stems else [],
+                                 out, _note(w, cache, data)), stems)
     if (only is None or "fig2_calibration" in only) and all(
             (data / f"{stem}.csv").exists() for stem, _ in CALIBRATION.values()):
         series = {label: pool([r for r in _cached(cache, stem, data)[0]
@@ -130,7 +137,7 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
                               ("particles.count",))
                   for label, (stem, select) in CALIBRATION.items()}
         series = {label: points for label, points in series.items() if points}  # not yet run
-        note = "; ".join(dict.fromkeys(f"{stem}: {_note(stem)}"
+        note = "; ".join(dict.fromkeys(f"{stem}: {_note(stem, cache, data)}"
                                        for stem, _ in CALIBRATION.values()))
         png, part, _ = figure2_calibration(series, out, note)
         pngs.append(png)
@@ -146,8 +153,11 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
     return pngs, text
 
 
-def _note(stem: str) -> str:
-    return run_note(load_spec(find_spec(stem)))
+def _note(stem: str, cache: dict, data: Path) -> str:
+    """run_note of the stem's spec, with the seeds its CSV holds (a sweep not yet finished may
+    hold fewer than its spec names)."""
+    runs = _cached(cache, stem, data)[0] if (data / f"{stem}.csv").exists() else []
+    return run_note(load_spec(find_spec(stem)), sorted({r.seed for r in runs}) or None)
 
 
 def _missing(name: str, stem: str, data: Path) -> str:

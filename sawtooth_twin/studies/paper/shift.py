@@ -94,3 +94,37 @@ def _gains(by_shift: dict, shifts: list) -> list[tuple[float, float, float]]:
             g = b.drift / a.drift
             out.append((a.phi, g, g * math.hypot(a.drift_se / a.drift, b.drift_se / b.drift)))
     return out
+
+
+def figure7_ghosts(ghosts: list[Point], fig7: list[Point], shift: float, out: Path,
+                   note: str) -> tuple[Path, list[str], list[Check]]:
+    """The standard's drift at d/L = ``shift`` (fig7_ghosts' shift) against the fill with and
+    without sphere-sphere contacts (fig7_ghosts: the spheres pass through each other): what
+    makes the shifted channel's drift still grow with the fill."""
+    ghosts = sorted(ghosts, key=lambda p: p.phi)
+    real = sorted((p for p in by_reading(fig7).get(STANDARD, []) if p.values[SHIFT] == shift),
+                  key=lambda p: p.phi)
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    for ps, text, st in ((real, label(STANDARD), STYLE[STANDARD]),
+                         (ghosts, "(c) without sphere-sphere contacts",
+                          {"color": "tab:purple", "marker": "D"})):
+        errorbar(ax, ps, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
+                 label=text, ls="-", ms=4, **st)
+    ax.set(xscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]", ylim=(0, None),
+           title=f"Fig 7 at d/L = {shift:g} with and without collisions between spheres")
+    mark_regimes(ax)
+    png = finish(fig, (ax,), note, out / "fig7_ghosts.png")
+    cells = {p.spheres: p for p in real}
+    b_real, se_real = line_fit(real, 0.0, math.inf)
+    b_ghost, se_ghost = line_fit(ghosts, 0.0, math.inf)
+    lines = [f"## Fig 7 at d/L = {shift:g} with and without sphere-sphere contacts (standard "
+             "scene)", "", f"{note}.", "",
+             *table(("spheres", "phi/phi_c", "-<v_y> [mm/s]", "without contacts [mm/s]"),
+                    ((g.spheres, f"{g.phi:.3g}",
+                      f"{mm(cells[g.spheres].drift)} ± {mm(cells[g.spheres].drift_se)}"
+                      if g.spheres in cells else "", f"{mm(g.drift)} ± {mm(g.drift_se)}")
+                     for g in ghosts)), "",
+             f"- exponent over all fills: {pm(b_real, se_real)} with the contacts, "
+             f"{pm(b_ghost, se_ghost)} without", ""]
+    return png, lines, []

@@ -35,7 +35,9 @@ CAUSES: Mapping[str, str] = {
     "fig6_width": "the passage width does not set the maximum (fig6_width, below)",
     "fig7_gain": "the unshifted channel is already fast near the drift maximum, so the gain "
                  "shrinks there (the Fig 7 table)",
-    "fig7_flat": "see README.md, Fig 7",
+    "fig7_flat": "collisions between spheres, as in Fig 2's dilute regime: with the sphere-sphere "
+                 "contacts switched off the shifted channel's drift is flat across the fills "
+                 "(fig7_ghosts, below)",
     "undamped": "see README.md, Without dissipation",
 }
 
