@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The standard scene without dissipation in the contacts (gamma_n = gamma_nw = 0: both
 # restitutions 1), for the paper's test that a finite dilute drift remains without it
 # (config/sweeps/undamped.yaml). The base friction still dissipates when a sphere slides.

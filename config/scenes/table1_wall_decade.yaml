@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Reading (b) of Table I (docs/reproduction, "Three readings"): the wall's damping one decade
 # lower, the spheres' as printed. The twin's standard scene until issue 27.
 # Walls: gamma_nw = 1.3e4 1/s read as 1.3e3 1/s, given by its restitution: e_w = 0.65 at

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # What makes Fig 2's dilute drift grow with the fill: the dilute fills of fig2 in the standard
 # scene with the sphere-sphere contact removed (contacts.particle: null), so that the spheres
 # pass through each other and each drifts as a lone sphere would. If this curve is flat where

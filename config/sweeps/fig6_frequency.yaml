@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # What sets Fig 6's maximum, if not the passage width (fig6_width): the same amplitude sweep
 # in the standard 16 mm cell at 4 and 6.4 Hz (fig6_width has 5 Hz). A maximum at a fixed
 # amplitude is set by the geometry of the motion; one at a fixed A f by the plate's speed,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Does Fig 6's maximum follow the passage width? The paper: "a local maximum when the shaking
 # amplitude x_0 is approximately half of the width of the passage". The drift against the
 # amplitude at a dilute (0.06) and a cooperative (0.3) fill, f = 5 Hz, standard scene, in

@@ -16,7 +16,7 @@ from sawtooth_twin import Scene
 from sawtooth_twin.cli import main
 from sawtooth_twin.engine.contact_reference import hertz_collision
 from sawtooth_twin.engine.limits import check_scene
-from sawtooth_twin.studies.paper.amplitude import grows, peak
+from sawtooth_twin.studies.paper.amplitude import grows, local_maxima, peak
 from sawtooth_twin.studies.paper.calibration import _wall_e, dilute_calibration
 from sawtooth_twin.studies.paper.figures import errorbar, mm, neighbour_exponents
 from sawtooth_twin.studies.paper.fill import figure2, figure8
@@ -176,6 +176,9 @@ def test_the_amplitude_of_the_maximum_and_a_systematic_rise():
                 for a, d in zip(amps, drifts)]
     assert peak(series([1e-3, 3e-3, 2e-3, 1e-3])) == (0.005, True)
     assert peak(series([1e-3, 2e-3, 3e-3, 4e-3])) == (0.01, False)  # at the grid's end
+    assert local_maxima(series([1e-3, 3e-3, 2e-3, 1e-3])) == [0.005]
+    assert local_maxima(series([3e-3, 2e-3, 2.5e-3, 1e-3])) == [0.0075]  # not the largest
+    assert local_maxima(series([1e-3, 2e-3, 3e-3, 4e-3])) == []
     assert grows(series([1e-3, 2e-3, 3e-3, 4e-3]))
     assert not grows(series([1e-3, 3e-3, 2e-3, 1e-3]))  # a maximum low in the grid
     assert grows(series([1e-3, 2e-3, 1.9e-3, 4e-3], se=1e-4))  # a dip within the errors

@@ -36,9 +36,10 @@ from .cases import (
 
 # The cheapest integrator and dt that keep the standard scene's drift speed within 2 % of the
 # reference (as far as the study can resolve it): docs/accuracy/accuracy.md, "Conclusion"
-# (sawtooth-twin accuracy, 2026-12-15, on the calibrated standard: gear5 at its check limit;
-# verlet is out because its 2.5e-5 s setting differed resolvably, -4.0 +- 2.0 %, and the rule
-# asks every finer dt to hold). Used by `sawtooth-twin sweep --fast`.
+# (sawtooth-twin accuracy, 2026-12-15, on the standard before issue 27, reading (b),
+# table1_wall_decade: gear5 at its check limit; verlet is out because its 2.5e-5 s setting
+# differed resolvably, -4.0 +- 2.0 %, and the rule asks every finer dt to hold). Used by
+# `sawtooth-twin sweep --fast`.
 FAST_INTEGRATOR = {"method": "gear5", "dt": 6.35e-5}
 
 

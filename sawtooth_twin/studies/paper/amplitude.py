@@ -40,6 +40,14 @@ def peak(series: Sequence[Point]) -> tuple[float, bool]:
     return amplitude(series[k]), 0 < k < len(series) - 1
 
 
+def local_maxima(series: Sequence[Point]) -> list[float]:
+    """The amplitudes [m] inside the grid whose mean drift exceeds both neighbours' (the paper's
+    "a local maximum"; the tables give the speeds with their errors to judge each)."""
+    series = sorted(series, key=amplitude)
+    return [amplitude(b) for a, b, c in zip(series, series[1:], series[2:])
+            if b.drift > a.drift and b.drift > c.drift]
+
+
 def grows(series: Sequence[Point]) -> bool:
     """Whether the drift grows systematically with the amplitude up to the sliding threshold:
     each step up in amplitude faster than the last, within 2 standard errors, up to the
@@ -156,7 +164,8 @@ def figure6_peaks(width: list[Point], frequency: list[Point], out: Path,
     cmap = plt.get_cmap("viridis")
     lines = ["## Fig 6: where the maximum lies (standard scene)", "", f"{note}.", "",
              *table(("phi/phi_c", "w [mm]", "f [Hz]", "maximum at A [mm]", "w/2 [mm]",
-                     "A f [mm/s]", "A (2 pi f)^2 [m/s^2]", "-<v_y> there [mm/s]"), ())]
+                     "A f [mm/s]", "A (2 pi f)^2 [m/s^2]", "-<v_y> there [mm/s]",
+                     "every local maximum [mm]"), ())]
     at = {}
     for j, fill in enumerate(fills):
         for row_, groups, key in ((0, {w: [p for p in width if p.values[WIDTH] == w]
@@ -222,22 +231,21 @@ def figure6_peaks(width: list[Point], frequency: list[Point], out: Path,
                               f"{1e3 * a:g}" + ("" if local else " (grid's end)"),
                               f"{0.5e3 * w:g}", f"{1e3 * a * f:.3g}",
                               f"{a * (2 * math.pi * f) ** 2:.3g}",
-                              f"{mm(top.drift)} ± {mm(top.drift_se)}")))
+                              f"{mm(top.drift)} ± {mm(top.drift_se)}",
+                              ", ".join(f"{1e3 * x:g}" for x in local_maxima(series)) or "none")))
     png = finish(fig, axes.ravel(), note, out / "fig6_maximum.png")
     checks = []
     for fill in fills:
-        pts = [(v, *at["w", fill, v][:2]) for v in widths if ("w", fill, v) in at]
-        if len(pts) < 2:
+        cells = [(v, local_maxima(at["w", fill, v][2])) for v in widths if ("w", fill, v) in at]
+        if len(cells) < 2:
             continue
-        slope = np.polyfit([v for v, _, _ in pts], [a for _, a, _ in pts], 1)[0]
-        near = all(local and abs(a - v / 2) <= STEP for v, a, local in pts)
+        near = all(any(abs(a - v / 2) <= STEP for a in maxima) for v, maxima in cells)
         checks.append(Check(
             f"Fig 6, the maximum against w (phi/phi_c = {_phi(width, fill):.2g})",
             f"a local maximum at A = w/2 in every cell (here within {1e3 * STEP:g} mm, the "
-            "grid's step)", "at " + ", ".join(f"{1e3 * a:g}" + ("" if local else " (end)")
-                                              for _, a, local in pts)
-            + f" mm for w = {', '.join(f'{1e3 * v:g}' for v, _, _ in pts)} mm (moves "
-              f"{slope:.2f} mm per mm; w/2: 0.5)", near, "fig6_width"))
+            "grid's step)", "local maxima at A = " + "; ".join(
+                f"{', '.join(f'{1e3 * a:g}' for a in maxima) or 'none'} mm (w = {1e3 * v:g})"
+                for v, maxima in cells), near, "fig6_width"))
     return png, lines + [""], checks
 
 
