@@ -233,6 +233,17 @@ def figure6_peaks(width: list[Point], frequency: list[Point], out: Path,
                               f"{a * (2 * math.pi * f) ** 2:.3g}",
                               f"{mm(top.drift)} ± {mm(top.drift_se)}",
                               ", ".join(f"{1e3 * x:g}" for x in local_maxima(series)) or "none")))
+    for fill in fills:  # every speed of the width sweep, a column per cell
+        series = {w: _series([p for p in width if p.values[WIDTH] == w], FILL, fill)
+                  for w in widths}
+        amps = sorted({amplitude(p) for ps in series.values() for p in ps})
+        cells = {(w, amplitude(p)): p for w, ps in series.items() for p in ps}
+        lines += ["", f"-<v_y> [mm/s] ± se at phi/phi_c = {_phi(width, fill):.2g}, 5 Hz ((cap): "
+                  "a run stopped before four laps):", "",
+                  *table(("A [mm]", *(f"w = {1e3 * w:g} mm (w/2 = {0.5e3 * w:g})"
+                                      for w in widths)),
+                         ((f"{1e3 * a:g}", *(_speed(cells[w, a]) if (w, a) in cells else ""
+                                             for w in widths)) for a in amps))]
     png = finish(fig, axes.ravel(), note, out / "fig6_maximum.png")
     checks = []
     for fill in fills:
@@ -247,6 +258,11 @@ def figure6_peaks(width: list[Point], frequency: list[Point], out: Path,
                 f"{', '.join(f'{1e3 * a:g}' for a in maxima) or 'none'} mm (w = {1e3 * v:g})"
                 for v, maxima in cells), near, "fig6_width"))
     return png, lines + [""], checks
+
+
+def _speed(p: Point) -> str:
+    return (f"{mm(p.drift)} ± {mm(p.drift_se)}"
+            + ("" if p.complete == p.seeds else " (cap)"))
 
 
 def _phi(points: Sequence[Point], fill: float) -> float:

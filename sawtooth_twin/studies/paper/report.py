@@ -24,7 +24,8 @@ from .calibration import (
     undamped,
 )
 from .fill import figure2, figure2_ghosts, figure8
-from .readings import run_note
+from .figures import Check
+from .readings import STANDARD, run_note
 from .runs import Run, load_runs, pool
 from .shift import figure7, figure7_ghosts
 from .verdict import verdict_table
@@ -102,8 +103,11 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
         if not (data / f"{stem}.csv").exists():
             lines += [_missing(name, stem, data), ""]
             continue
-        drawn(*draw(pool(_cached(cache, stem, data)[0], keys), out, _note(stem, cache, data)),
-              (stem,))
+        points = pool(_cached(cache, stem, data)[0], keys)
+        drawn(*draw(points, out, _note(stem, cache, data)), (stem,))
+        if SCENE_AXIS in keys and not any(p.values[SCENE_AXIS] == STANDARD for p in points):
+            checks.append(Check(name.replace("fig", "Fig "), "(every claim of the figure)",
+                                f"no run of the standard in {stem}.csv yet", False, "not_run"))
     if (only is None or "fig5_wall" in only) and all(
             (data / f"{s}.csv").exists() for s in ("fig5_wall", "fig5")):
         drawn(*figure5_wall(pool(_cached(cache, "fig5_wall", data)[0],

@@ -29,16 +29,21 @@ CAUSES: Mapping[str, str] = {
     "fig5": "which contacts count as collisions, and the wall's restitution, which the paper does "
             "not give: counting only contacts shorter than 12 ms (gamma_by_contact_duration.py) or "
             "a more elastic wall (fig5_wall) raises the shares (README.md, Fig 5)",
-    "fig6_maximum": "the passage width does not set the maximum: across 14-20 mm cells it stays "
-                    "put (fig6_width, below)",
+    "fig6_maximum": "the amplitude itself sets the dilute maximum, not the passage width: it "
+                    "stays at A = 5 mm in 14-20 mm cells (fig6_width) and at 4, 5 and 6.4 Hz "
+                    "(fig6_frequency), so neither w/2 nor a fixed A f or A f^2 (below)",
     "fig6_growth": "see README.md, Fig 6",
-    "fig6_width": "the passage width does not set the maximum (fig6_width, below)",
+    "fig6_width": "the amplitude itself sets the maximum, not the passage width: the peak stays "
+                  "at A = 5 mm in every cell, and at 4, 5 and 6.4 Hz (fig6_width, fig6_frequency, "
+                  "below)",
     "fig7_gain": "the unshifted channel is already fast near the drift maximum, so the gain "
                  "shrinks there (the Fig 7 table)",
     "fig7_flat": "collisions between spheres, as in Fig 2's dilute regime: with the sphere-sphere "
                  "contacts switched off the shifted channel's drift is flat across the fills "
                  "(fig7_ghosts, below)",
     "undamped": "see README.md, Without dissipation",
+    "not_run": "its standard runs are not in the CSV yet (the sweep resumes: make reproduce); "
+               "the other readings' numbers are in its table below",
 }
 
 
