@@ -74,13 +74,15 @@ def figure6(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
     for ax, fill in zip(axes, fills):
         for s, ps in readings.items():
             series = _series(ps, FILL, fill)
+            if not series:  # this reading has not run at this fill (yet)
+                continue
             errorbar(ax, series, lambda p: 1e3 * amplitude(p), lambda p: p.drift,
                      lambda p: p.drift_se, label=label(s), ls="-", ms=4, **STYLE.get(s, {}))
             peaks[s, fill] = (series, *peak(series))
         ax.axvline(half, ls="--", color="tab:orange", lw=1.5,
                    label=f"paper: a local maximum near w/2 = {half:g} mm")
         ax.axhline(0, color="k", lw=0.6)
-        phi = peaks[next(iter(readings)), fill][0][0].phi
+        phi = _phi(points, fill)
         ax.set(xlabel="amplitude A [mm]", ylabel="-<v_y> [mm/s]",
                title=f"Fig 6: phi/phi_c = {phi:.3g} (5 Hz)")
     png = finish(fig, axes, note, out / "fig6_drift_vs_amplitude.png")
@@ -94,31 +96,33 @@ def figure6(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
         for a in amps:
             cells = []
             for s in readings:
-                p = next((q for q in peaks[s, fill][0] if amplitude(q) == a), None)
+                p = next((q for q in peaks.get((s, fill), ((),))[0] if amplitude(q) == a), None)
                 cells.append(f"{mm(p.drift)} ± {mm(p.drift_se)} ({p.complete}/{p.seeds})"
                              if p else "")
-            lines.append(row((f"{peaks[next(iter(readings)), fill][0][0].phi:.3g}",
-                              f"{1e3 * a:g}", *cells)))
+            lines.append(row((f"{_phi(points, fill):.3g}", f"{1e3 * a:g}", *cells)))
         lines.append(row(("", "maximum at", *(
-            f"**{1e3 * peaks[s, fill][1]:g} mm**" + ("" if peaks[s, fill][2] else
-                                                    " (end of the grid)")
-            for s in readings))))
+            (f"**{1e3 * peaks[s, fill][1]:g} mm**" + ("" if peaks[s, fill][2] else
+                                                     " (end of the grid)"))
+            if (s, fill) in peaks else "not run" for s in readings))))
     checks = []
-    if STANDARD in readings:
-        for fill in fills:
+    ran = [fill for fill in fills if (STANDARD, fill) in peaks]
+    if ran:
+        for fill in ran:
             series, at, local = peaks[STANDARD, fill]
             checks.append(Check(
                 f"Fig 6, phi/phi_c = {series[0].phi:.2g}",
                 f"a local maximum near A = w/2 = {half:g} mm (here within "
                 f"{1e3 * NEAR_HALF:g} mm, fig6's step)",
                 f"maximum at {1e3 * at:g} mm" + ("" if local else " (end of the grid)"),
-                bool(local and abs(1e3 * at - half) <= 1e3 * NEAR_HALF), "fig6_maximum"))
-        growing = [fill for fill in fills if grows(peaks[STANDARD, fill][0])]
+                bool(local and abs(1e3 * at - half) <= 1e3 * NEAR_HALF),
+                "fig6_growing" if grows(series) else "fig6_maximum"))
+        growing = [fill for fill in ran if grows(peaks[STANDARD, fill][0])]
         checks.append(Check("Fig 6, growth with A", "only in the cooperative regime does the "
                             "speed grow systematically with the amplitude",
                             "grows at phi/phi_c = " + (", ".join(
                                 f"{peaks[STANDARD, f][0][0].phi:.2g}" for f in growing)
-                                or "none"),
+                                or "none") + " of " + ", ".join(
+                                f"{_phi(points, f):.2g}" for f in ran),
                             [0.08 <= peaks[STANDARD, f][0][0].phi < 0.6 for f in growing]
                             == [True], "fig6_growth"))
     return png, lines, checks

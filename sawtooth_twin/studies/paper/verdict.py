@@ -25,14 +25,18 @@ CAUSES: Mapping[str, str] = {
                       "start of the jamming regime, while in the lab frame it rises "
                       "(kinetic_energy_frames.py, README.md); the paper names neither its fills "
                       "nor its frame",
-    "fig4": "see README.md, Fig 4",
+    "fig4": "a drift remains with symmetric teeth, beyond its errors (the Fig 4 table)",
     "fig5": "which contacts count as collisions, and the wall's restitution, which the paper does "
             "not give: counting only contacts shorter than 12 ms (gamma_by_contact_duration.py) or "
             "a more elastic wall (fig5_wall) raises the shares (README.md, Fig 5)",
     "fig6_maximum": "the amplitude itself sets the dilute maximum, not the passage width: it "
                     "stays at A = 5 mm in 14-20 mm cells (fig6_width) and at 4, 5 and 6.4 Hz "
                     "(fig6_frequency), so neither w/2 nor a fixed A f or A f^2 (below)",
-    "fig6_growth": "see README.md, Fig 6",
+    "fig6_growing": "at this fill the speed grows with the amplitude up to the sliding "
+                    "threshold (17.4 mm), the paper's own \"increases systematically\" of the "
+                    "cooperative regime, so it has no maximum near w/2 (the Fig 6 table)",
+    "fig6_growth": "the fills where the speed grows with the amplitude are not the cooperative "
+                   "ones alone (the Fig 6 table)",
     "fig6_width": "the amplitude itself sets the maximum, not the passage width: the peak stays "
                   "at A = 5 mm in every cell, and at 4, 5 and 6.4 Hz (fig6_width, fig6_frequency, "
                   "below)",
@@ -41,7 +45,8 @@ CAUSES: Mapping[str, str] = {
     "fig7_flat": "collisions between spheres, as in Fig 2's dilute regime: with the sphere-sphere "
                  "contacts switched off the shifted channel's drift is flat across the fills "
                  "(fig7_ghosts, below)",
-    "undamped": "see README.md, Without dissipation",
+    "undamped": "without damping the dilute drift is not resolved from zero at some fill (the "
+                "table of the undamped runs)",
     "not_run": "its standard runs are not in the CSV yet (the sweep resumes: make reproduce); "
                "the other readings' numbers are in its table below",
 }
