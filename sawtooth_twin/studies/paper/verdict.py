@@ -37,9 +37,10 @@ CAUSES: Mapping[str, str] = {
                     "cooperative regime, so it has no maximum near w/2 (the Fig 6 table)",
     "fig6_growth": "the fills where the speed grows with the amplitude are not the cooperative "
                    "ones alone (the Fig 6 table)",
-    "fig6_width": "the amplitude itself sets the maximum, not the passage width: the peak stays "
-                  "at A = 5 mm in every cell, and at 4, 5 and 6.4 Hz (fig6_width, fig6_frequency, "
-                  "below)",
+    "fig6_width": "the passage width does not set it: at the dilute fill the peak stays at one "
+                  "amplitude in every cell and at every frequency; at the cooperative fill the "
+                  "speed grows with the amplitude, levelling off only in the widest cells "
+                  "(fig6_width, fig6_frequency, below)",
     "fig7_gain": "the unshifted channel is already fast near the drift maximum, so the gain "
                  "shrinks there (the Fig 7 table)",
     "fig7_flat": "collisions between spheres, as in Fig 2's dilute regime: with the sphere-sphere "
