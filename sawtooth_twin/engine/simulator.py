@@ -527,6 +527,25 @@ class Simulator:
             self._sample_log.append(self._sample_buffer[:k].copy())
             self._n_samples[0] = 0
 
+    def forget(self, *, samples_before: float, events_before: float) -> None:
+        """Drop the drift samples logged before ``samples_before`` [s] and the contact events
+        that ended before ``events_before`` [s] of simulated time, a logged chunk (one call's
+        worth) at a time: the logs otherwise grow with the run (the standard scene's events
+        take about 0.6 GB an hour), and a program that runs for days and reads only a recent
+        window (the twin) keeps its memory bounded. Observables asked about earlier times then
+        see only what is left."""
+        # each log is in time order, and each chunk is sorted by the column that ends it
+        _drop_leading(self._sample_log, lambda c: c[-1, 0] < samples_before)
+        step = events_before / self.dt
+        _drop_leading(self._pair_log, lambda c: c[-1, 3] < step)
+        _drop_leading(self._wall_log, lambda c: c[-1, 2] < step)
+
+    def logged_rows(self) -> dict[str, int]:
+        """Rows held by the logs: ``samples``, ``pair_events`` and ``wall_events``."""
+        return {name: sum(len(c) for c in log) for name, log in
+                (("samples", self._sample_log), ("pair_events", self._pair_log),
+                 ("wall_events", self._wall_log))}
+
     # ------------------------------------------------------------------ observables
     @property
     def samples(self) -> np.ndarray:
@@ -605,3 +624,11 @@ class Simulator:
         p = self.scene.particles
         v, w = self.velocities, self.spins
         return 0.5 * p.mass * float(np.sum(v * v)) + 0.5 * p.inertia * float(np.sum(w * w))
+
+
+def _drop_leading(log: list[np.ndarray], old: Callable[[np.ndarray], bool]) -> None:
+    """Remove the chunks at the start of ``log`` for which ``old(chunk)`` holds."""
+    k = 0
+    while k < len(log) and old(log[k]):
+        k += 1
+    del log[:k]

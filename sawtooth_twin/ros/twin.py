@@ -156,6 +156,11 @@ class Twin:
         except SimulationUnstable as exc:
             self.unstable = str(exc)
             raise
+        # the twin reads only the drift samples of its window (up to the longest allowed, so
+        # a longer window set later finds them) and no contact event: without this the logs
+        # grow with every simulated second
+        self.sim.forget(samples_before=self.sim.time - WINDOW_RANGE[1],
+                        events_before=self.sim.time)
         if end < self.next_frame_step():
             return False
         self._frame += 1

@@ -66,3 +66,33 @@ def test_samples_are_the_sphere_mean_displacement_and_kinetic_energy():
     tail = sim.samples[sim.samples[:, 0] >= 0.1 - 0.5 * sim.dt]  # 6 samples, 3 run calls
     assert sim.drift_velocity(since=0.1).mean == pytest.approx(
         (tail[-1, 1] - tail[0, 1]) / (tail[-1, 0] - tail[0, 0]), rel=1e-12)
+
+
+def test_forget_drops_only_what_ended_before_the_times_it_is_given():
+    """forget() against the logs as they were: what is left is exactly the rows of the chunks
+    that reach the cut (every row after it among them), and the rest is gone."""
+    sim = Simulator(Scene.from_yaml(ROOT / "config" / "scenes" / "standard.yaml"),
+                    sample_interval=0.01)
+    for _ in range(6):
+        sim.run(0.05)  # a logged chunk per call
+    samples, pairs, walls = sim.samples, sim.pair_events, sim.wall_events
+    assert len(pairs) > 100 and len(walls) > 0  # the standard scene has both kinds
+    cut_s, cut_e = 0.12, 0.2
+    sim.forget(samples_before=cut_s, events_before=cut_e)
+    step = cut_e / sim.dt
+    kept = {"samples": sim.samples, "pair_events": sim.pair_events,
+            "wall_events": sim.wall_events}
+    # every row at or after the cut is kept, in order; rows before it only from the chunk
+    # that straddles it (0.05 s of the run at most)
+    for name, before, end, cut in (("samples", samples, 0, cut_s),
+                                   ("pair_events", pairs, 3, step),
+                                   ("wall_events", walls, 2, step)):
+        after = kept[name]
+        assert np.array_equal(after, before[len(before) - len(after):]), name
+        assert np.all(before[before[:, end] >= cut] == after[after[:, end] >= cut]), name
+        dropped = before[:len(before) - len(after)]
+        assert len(dropped) > 0 and np.all(dropped[:, end] < cut), name
+        early = 0.05 if name == "samples" else 0.05 / sim.dt
+        assert np.all(after[:, end] >= cut - early), name
+    assert sim.logged_rows() == {k: len(v) for k, v in kept.items()}
+    assert np.array_equal(sim.samples_since(cut_s), samples[samples[:, 0] >= cut_s - sim.dt / 2])

@@ -119,3 +119,21 @@ def test_failure_stops_the_twin_until_reset_and_the_clock_goes_on(standard):
     frame = twin.advance_frame()
     assert frame.stamp_ns > t and np.all(np.isfinite(frame.positions))
     assert frame.positions == pytest.approx(make_twin(standard).advance_frame().positions)
+
+
+def test_a_long_running_twin_keeps_no_event_and_only_its_longest_window_of_samples(standard):
+    """The twin reads no contact event and the drift samples of at most the longest window:
+    after every frame the logs hold the events of that frame alone (before the fix they held
+    every event since the start: about 0.6 GB an hour of the standard scene)."""
+    twin = make_twin(standard)
+    for _ in range(45):  # 1.5 s
+        start = twin.sim.step_count
+        twin.advance_frame()
+        rows = twin.sim.logged_rows()
+        ends = np.concatenate([twin.sim.pair_events[:, 3], twin.sim.wall_events[:, 2]])
+        assert np.all(ends >= start), "an event of an earlier frame was kept"
+        assert rows["samples"] == pytest.approx(twin.sim.time / 0.01, abs=1)
+    # the same 1.5 s in a plain simulator (which keeps its logs) has thousands of events
+    sim = Simulator(with_drive(standard, 0.0075, 5.0), sample_interval=0.01)
+    sim.run(twin.sim.time)
+    assert len(sim.pair_events) > 1000 and len(sim.pair_events) > 100 * rows["pair_events"]
