@@ -31,9 +31,10 @@ def _ros_env() -> dict[str, str]:
     return env
 
 
-def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, str, float]]]:
+def drift_series(mcap: Path, *, warn=None
+                 ) -> tuple[np.ndarray, np.ndarray, list[tuple[float, str, float]]]:
     """From a recording: drift_speed times [s] and values [m/s], and the commands received
-    (time [s], name, value)."""
+    (time [s], name, value). ``warn``: where the reader's warnings go (default stderr)."""
     # mcap and the ROS interface load only for the demo
     from ..recording.reader import Recording
     from ..ros.interface import DRIVE_TOPICS, TOPICS
@@ -41,7 +42,7 @@ def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, 
     drift = "/" + TOPICS["drift"].name
     drive = {"/" + TOPICS[name].name: name for name in DRIVE_TOPICS}
     times, values, commands = [], [], []
-    with Recording(mcap) as rec:
+    with Recording(mcap, **({} if warn is None else {"warn": warn})) as rec:
         wanted = [t for t in rec.index.topics() if t.endswith((drift, *drive))]
         for _, channel, message, msg in rec.messages(wanted):
             if channel.topic.endswith(drift):
@@ -97,11 +98,18 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
         print(f"sawtooth-twin demo: the twin exited with status {status}", file=sys.stderr)
         return status
 
-    from ..recording.replay import replay  # rerun loads only for the demo
+    # mcap and rerun load only for the demo
+    from ..recording.reader import RecordingError
+    from ..recording.replay import replay
     rrd = mcap.with_suffix(".rrd")
-    replay(mcap, rrd=rrd, progress=False)
-    times, drift, commands = drift_series(mcap)
-    print(f"\nrecording  {mcap}\nrerun      {rrd}   (view: rerun {rrd})")
+    try:
+        replayed = replay(mcap, rrd=rrd, progress=False)
+        # the replay has warned of any damaged part already: not twice
+        times, drift, commands = drift_series(mcap, warn=lambda line: None)
+    except RecordingError as exc:    # the reader's and the replay's (a ReplayError is one)
+        print(f"sawtooth-twin demo: {exc}", file=sys.stderr)
+        return 2
+    print(f"\nrecording  {mcap}{replayed.note}\nrerun      {rrd}   (view: rerun {rrd})")
     print(f"live       streamed to {rerun}" if rerun else f"live       {LIVE_HINT}")
     print(f"domain     ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, commands received: "
           + ", ".join(f"{name} {value:g} at {t:.3f} s" for t, name, value in commands))

@@ -7,8 +7,9 @@ import sys
 
 def add_parser(sub) -> None:
     """Register ``recover``."""
-    r = sub.add_parser("recover", help="rewrite a recording cut short (e.g. by SIGKILL) as a "
-                                       "complete, indexed MCAP of its complete chunks")
+    r = sub.add_parser("recover", help="rewrite a recording cut short (e.g. by SIGKILL or a "
+                                       "full disk) or damaged as a complete, indexed MCAP of "
+                                       "its complete, intact chunks")
     r.add_argument("mcap", help="MCAP file recorded by the twin node")
     r.add_argument("--out", help="file to write (default: RUN.recovered.mcap beside RUN.mcap)")
     r.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
@@ -29,5 +30,5 @@ def run(args: argparse.Namespace) -> int:
     if r.warning:
         print(r.warning, file=sys.stderr)
     print(f"{'recovered' if r.was_cut else 'copied (the file was complete)'} {r.messages} "
-          f"messages on {r.topics} topics, up to t = {r.t_end:.6g} s, into {r.out}")
+          f"messages on {r.topics} topics, up to t = {r.t_end:.6g} s, into {r.out}{r.note}")
     return 0

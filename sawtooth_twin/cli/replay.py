@@ -10,7 +10,7 @@ def add_parser(sub) -> None:
     rep = sub.add_parser("replay", help="log a recorded MCAP to rerun (.rrd file or viewer)")
     rep.add_argument("mcap", help="MCAP file recorded by the twin node; a file cut short "
                                   "(e.g. the recorder was killed) replays its complete "
-                                  "chunks, with a warning")
+                                  "chunks, a damaged part is skipped; each with a warning")
     rep.add_argument("--rrd", help="write the rerun recording to this file "
                                    "(default without --spawn: the MCAP's name with .rrd)")
     rep.add_argument("--spawn", action="store_true", help="open a rerun viewer and stream to it")
@@ -34,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     print(f"replayed {s.frames} frames, {s.t_start:.6g} s to {s.t_end:.6g} s simulated"
           f"{f' (namespace {s.namespace})' if s.namespace else ''}"
-          f"{' (recovered: the file has no summary)' if s.recovered else ''}")
+          f"{' (recovered: the file has no summary)' if s.recovered else ''}{s.note}")
     print(f"entities  {', '.join(s.entities)}")
     if s.rrd is not None:
         print(f"written   {s.rrd}")

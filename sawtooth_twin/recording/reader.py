@@ -1,43 +1,72 @@
-"""Reading a twin recording (MCAP), complete or cut short: the one reader that ``replay``,
-``verify``, ``recover`` and the demo share.
+"""Reading a twin recording (MCAP), complete, cut short or damaged: the one reader that
+``replay``, ``verify``, ``recover`` and the demo share, so that they all read a file the same
+way. Every record it uses passes its checks first (``integrity.py``).
 
-A cleanly closed file is read through its summary (indexed, messages in log-time order). A file
-without a valid footer and summary -- a recording cut short, e.g. by SIGKILL, which the recorder
-leaves with every completed chunk intact -- is read by a streaming pass over its complete records
-(``mcap.stream_reader.StreamReader``, chunk CRCs checked; the incomplete record at the cut ends
-the read), in file order; :attr:`Recording.recovered` is then True and
-:meth:`Recording.cut_warning` says how much is there. Opening such a file makes one scan for the
-topics and counts, so memory stays bounded however long the file is.
+A cleanly closed file is read through its summary (after the footer's CRC): chunks found by
+the summary's chunk index, messages in log-time order. The data section's CRC, where the
+writer gave one (the recorder does), is checked when the file is opened; if it fails, every
+chunk is checked at once, so that the damage is known before the first message. Without one,
+each chunk is checked as it is read.
 
-Refused with :class:`RecordingError` (one line naming the file and what is wrong): a missing
-file, a file that does not start with the MCAP magic, a file cut inside its header, and bytes
-that cannot be parsed although more follow (corruption rather than a cut).
+A file without a usable summary -- a recording cut short (e.g. by SIGKILL, or a full disk),
+which the recorder leaves with every completed chunk intact, or one whose summary is damaged
+-- is read by a streaming pass over its records, in file order; :attr:`Recording.recovered`
+is then True and :meth:`Recording.cut_warning` says how much is there. Opening it makes one
+scan for the topics and counts, so memory stays bounded however long the file is.
+
+**Damage is skipped, and said.** A chunk that fails its CRC, does not decompress to its stated
+size or holds records that do not parse; a metadata record or attachment that fails its own
+check; a record the streaming pass cannot parse: each is skipped with one warning on stderr
+naming its byte range and the time range of the messages lost (:class:`~.integrity.Damage`,
+in :attr:`Recording.damage`), and every command counts them in its summary line. Messages come
+only from chunks that passed, so a message read is a message the twin wrote. A message that
+cannot be decoded is skipped the same way. The streaming pass takes every record boundary from
+the bytes themselves: after a damaged record it goes on only once a record proves itself
+(passes its own CRC); else the rest of the file is one damaged range.
+
+**Refused** with :class:`RecordingError` (one line naming the file and what is wrong; the
+commands exit with status 2): a missing file, one that does not start with the MCAP magic, one
+cut or damaged inside its header, and a file whose damage cannot be placed: its data section
+fails its CRC, every chunk passes its own, and something the commands read has no check of its
+own (a metadata record without the recorder's ``crc32``, or any record boundary of a streaming
+read). A summary-read file whose metadata all carry ``crc32`` is read on, with a warning: the
+damage then lies in bytes no command reads (message indexes, chunk headers' copies of the index).
 """
 from __future__ import annotations
 
+import heapq
 import os
 import struct
-from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, field
+import sys
+import zlib
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
-from mcap.exceptions import McapError, RecordLengthLimitExceeded
-from mcap.reader import make_reader
-from mcap.records import Channel, Header, Message, Metadata, Schema
-from mcap.stream_reader import StreamReader
+from mcap.opcode import Opcode
+from mcap.records import Attachment, Channel, ChunkIndex, Header, Message, Metadata, Schema
 from mcap_ros2.decoder import DecoderFactory
 
-MCAP_MAGIC = b"\x89MCAP0\r\n"     # the first and last 8 bytes of every complete MCAP file (spec)
-METADATA_NAME = "sawtooth_twin"   # the node's metadata record (ros/recorder.py)
+from .integrity import (
+    DATA_OPCODES,
+    FOOTER_SIZE,
+    MCAP_MAGIC,
+    RECORD_HEAD,
+    Damage,
+    Damaged,
+    Indexed,
+    NoSummary,
+    check_attachment,
+    check_metadata,
+    crc_of,
+    open_chunk,
+    parse,
+    read_record,
+    read_summary,
+)
 
-# What mcap raises on a record it cannot parse (junk, or bytes that stop mid-record).
-_READ_ERRORS = (McapError, EOFError, ValueError, OSError, struct.error)
-try:   # what a chunk that does not decompress raises (mcap imports zstandard itself)
-    from zstandard import ZstdError
-    _DECOMPRESS_ERRORS: tuple[type[BaseException], ...] = (ZstdError,)
-except ImportError:
-    _DECOMPRESS_ERRORS = ()
+METADATA_NAME = "sawtooth_twin"   # the node's metadata record (ros/recorder.py)
 
 
 class RecordingError(ValueError):
@@ -58,6 +87,8 @@ class Index:
     complete: bool = True                      # the scan read to the end (False: cut short)
     records: int = 0                           # complete records the scan read
     last_ns: dict[int, int] = field(default_factory=dict)   # channel id -> last log time [ns]
+    metadata_records: list[tuple[str, dict[str, str]]] = field(default_factory=list)
+    attachments: list[tuple[int, int]] = field(default_factory=list)  # byte ranges, checked
 
     def topics(self) -> dict[str, str]:
         """topic -> schema name of every channel ("" where the schema is missing)."""
@@ -86,113 +117,293 @@ def mcap_file(path: str | Path) -> Path:
     return path
 
 
-class CompleteRecords:
-    """Iterating gives every complete record of an MCAP file in file order (chunks opened into
-    their records, CRCs checked), ending quietly at an incomplete record at the end of the
-    file; ``cut`` is then True (a recording cut short, or a file missing its closing magic).
-
-    A record that cannot be parsed although bytes follow it is corruption, not a cut: refused.
-    """
-
-    def __init__(self, path: Path) -> None:
-        self.path, self.cut = path, False
-
-    def __iter__(self) -> Iterator[Any]:
-        with self.path.open("rb") as f:
-            size = f.seek(0, os.SEEK_END)
-            f.seek(0)
-            # No record is longer than the file: a longer stated length is a record cut short.
-            reader = StreamReader(f, record_size_limit=size, validate_crcs=True)
-            try:
-                yield from reader.records
-            except (*_READ_ERRORS, *_DECOMPRESS_ERRORS) as exc:
-                at = f.tell()
-                if at < size and not isinstance(exc, RecordLengthLimitExceeded):
-                    raise RecordingError(
-                        f"{self.path}: unreadable record at byte {at} of {size}, before the "
-                        f"end of the file (corrupt rather than cut short): "
-                        f"{type(exc).__name__}: {exc}") from exc
-                self.cut = True
-
-
-def _open_indexed(path: Path) -> tuple[Any, Any, Index] | None:
-    """(open file, indexed reader, index) from the summary section; None when the file has no
-    valid footer and summary (a streaming read must do). Refuses a file that is not MCAP."""
-    with path.open("rb") as f:
-        magic = f.read(len(MCAP_MAGIC))
-    if magic != MCAP_MAGIC:
-        raise RecordingError(f"{path} is not a readable MCAP file (it does not start with the "
-                             f"MCAP magic {MCAP_MAGIC!r}; got {magic!r})")
-    f = path.open("rb")
-    try:
-        f.seek(-len(MCAP_MAGIC), os.SEEK_END)
-        if f.read() != MCAP_MAGIC:        # a complete file ends with the magic too
-            f.close()
-            return None
-        f.seek(0)                         # make_reader starts at the current position
-        reader = make_reader(f, decoder_factories=[DecoderFactory()])
-        header = reader.get_header()
-        summary = reader.get_summary()
-        metadata = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
-    except _READ_ERRORS:                  # the footer or summary is junk: stream instead
-        f.close()
-        return None
-    except BaseException:
-        f.close()
-        raise
-    if summary is None:                   # a footer without a summary section
-        f.close()
-        return None
-    stats = summary.statistics
-    counts = dict(stats.channel_message_counts) if stats and stats.channel_message_counts \
-        else None
-    return f, reader, Index(profile=header.profile, library=header.library,
-                            schemas=dict(summary.schemas), channels=dict(summary.channels),
-                            counts=counts, metadata=metadata)
-
-
-def _scan(path: Path) -> Index:
-    """The index of a file without a valid summary, from one streaming pass (no decoding)."""
-    index = Index(profile=None, schemas={}, channels={}, counts={}, metadata={},
-                  recovered=True)
-    counts, last = index.counts, index.last_ns
-    assert counts is not None
-    records = CompleteRecords(path)
-    for record in records:
-        index.records += 1
-        if isinstance(record, Message):
-            cid = record.channel_id
-            counts[cid] = counts.get(cid, 0) + 1
-            last[cid] = max(last.get(cid, 0), record.log_time)
-        elif isinstance(record, Channel):
-            index.channels[record.id] = record
-        elif isinstance(record, Schema):
-            index.schemas[record.id] = record
-        elif isinstance(record, Metadata):
-            index.metadata[record.name] = dict(record.metadata)
-        elif isinstance(record, Header):
-            index.profile, index.library = record.profile, record.library
-    index.complete = not records.cut
-    return index
+def _to_stderr(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
 
 
 class Recording:
     """An MCAP recording opened for reading (see the module docstring); a context manager.
 
-    ``index`` tells what it holds; :meth:`messages` decodes the messages, :meth:`records` gives
-    every complete record undecoded (what ``recover`` copies).
+    ``index`` tells what it holds, ``damage`` what was skipped so far (each reported through
+    ``warn``, default a line on stderr); :meth:`messages` decodes the messages,
+    :meth:`raw_messages` gives them undecoded (what ``recover`` copies).
     """
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, *, warn: Callable[[str], None] = _to_stderr) -> None:
         self.path = mcap_file(path)
-        opened = _open_indexed(self.path)
-        self._file, self._reader, self.index = (opened if opened is not None
-                                                else (None, None, _scan(self.path)))
-        if self.index.profile is None:        # only a scan leaves it unset
+        self.damage: list[Damage] = []
+        self._warn = warn
+        self._known: set[tuple] = set()            # the damage reported (a pass finds it again)
+        self._orphans: dict[int, int] = {}         # channel id -> messages without a channel
+        self._file: IO[bytes] | None = self.path.open("rb")
+        try:
+            self._size = os.fstat(self._file.fileno()).st_size
+            magic = self._file.read(len(MCAP_MAGIC))
+            if magic != MCAP_MAGIC:
+                raise RecordingError(f"{self.path} is not a readable MCAP file (it does not "
+                                     f"start with the MCAP magic {MCAP_MAGIC!r}; got {magic!r})")
+            try:
+                self._indexed: Indexed | None = read_summary(self._file, self._size)
+                self._no_summary = ""
+            except NoSummary as exc:
+                self._indexed, self._no_summary = None, str(exc)
+            self.index = self._open_indexed() if self._indexed else self._scan()
+        except BaseException:
             self.close()
+            raise
+
+    # ------------------------------------------------------------------ damage
+    def _damaged(self, damage: Damage, *, quiet: bool = False) -> None:
+        """Note a damaged part once (a second pass over the file finds it again)."""
+        key = (damage.start, damage.kind, damage.t_lo if damage.t_exact else None)
+        if key in self._known:
+            return
+        self._known.add(key)
+        self.damage.append(damage)
+        if not quiet:
+            self._warn(damage.line(self.path))
+
+    def damage_note(self) -> str:
+        """For a command's summary line: '' or '; N damaged parts skipped (see the warnings)'."""
+        n = len(self.damage) + len(self._orphans)
+        return f"; {n} damaged part{'s' * (n != 1)} skipped (see the warnings)" if n else ""
+
+    def _refuse_unplaced(self, readable_on: bool) -> None:
+        """The data section fails its CRC and no damaged part explains it."""
+        where = ("every chunk passes its own CRC; the damage is outside them (in an index or "
+                 "a record header)")
+        if readable_on:
+            self._warn(f"warning: {self.path}: its data section fails its CRC, but {where}, "
+                       "and every chunk and metadata record the commands read passes its own "
+                       "check: reading on")
+            return
+        raise RecordingError(f"{self.path} is damaged: its data section fails its CRC and "
+                             f"{where}, where it may hit what carries no check of its own "
+                             "(metadata, header, record boundaries): refused")
+
+    # ------------------------------------------------------------------ through the summary
+    def _header(self) -> Header:
+        """The header record of a complete file (RecordingError when it is damaged)."""
+        end = len(MCAP_MAGIC)
+        try:
+            self._file.seek(end)
+            opcode, length = struct.unpack("<BQ", self._file.read(RECORD_HEAD))
+            opcode, body = read_record(self._file, end, end + RECORD_HEAD + length)
+            if opcode != Opcode.HEADER:
+                raise Damaged(f"its first record has opcode {opcode:#04x}, not a header's")
+            return parse(opcode, body)
+        except Damaged as exc:
+            raise RecordingError(f"{self.path}: its MCAP header is damaged ({exc}): "
+                                 "refused") from None
+
+    def _open_indexed(self) -> Index:
+        summary = self._indexed.summary
+        header = self._header()
+        stats = summary.statistics
+        index = Index(profile=header.profile, library=header.library,
+                      schemas=dict(summary.schemas), channels=dict(summary.channels),
+                      counts=dict(stats.channel_message_counts)
+                      if stats and stats.channel_message_counts else None, metadata={})
+        checked = []
+        for mi in summary.metadata_indexes:
+            try:
+                opcode, body = read_record(self._file, mi.offset, mi.offset + mi.length)
+                if opcode != Opcode.METADATA:
+                    raise Damaged(f"opcode {opcode:#04x} where its index has a metadata record")
+                record = parse(opcode, body)
+                checked.append(check_metadata(record, header))
+                index.metadata_records.append((record.name, dict(record.metadata)))
+            except Damaged as exc:
+                self._damaged(Damage(mi.offset, mi.offset + mi.length,
+                                     f"metadata record {mi.name!r}", str(exc)))
+        for ai in summary.attachment_indexes:
+            try:
+                opcode, body = read_record(self._file, ai.offset, ai.offset + ai.length)
+                check_attachment(body if opcode == Opcode.ATTACHMENT else b"")
+                index.attachments.append((ai.offset, ai.offset + ai.length))
+            except Damaged as exc:
+                self._damaged(Damage(ai.offset, ai.offset + ai.length,
+                                     f"attachment {ai.name!r}", str(exc)))
+        index.metadata = dict(index.metadata_records)
+        self._chunks = sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset)
+        crc = self._indexed.data_crc
+        if crc and crc_of(self._file, 0, self._indexed.data_end) != crc:
+            for ci in self._chunks:   # place the damage before the first message is read
+                self._chunk_records(ci)
+            if not self.damage:
+                self._refuse_unplaced(bool(checked) and all(checked))
+        return index
+
+    def _chunk_records(self, ci: ChunkIndex) -> list[Any]:
+        """The checked records of the chunk ``ci`` indexes; [] (and a Damage) when it fails."""
+        start, end = ci.chunk_start_offset, ci.chunk_start_offset + ci.chunk_length
+        if (start, "chunk", ci.message_start_time) in self._known:
+            return []
+        try:
+            opcode, body = read_record(self._file, start, end)
+            if opcode != Opcode.CHUNK:
+                raise Damaged(f"opcode {opcode:#04x} where its index has a chunk")
+            return open_chunk(parse(opcode, body))
+        except Damaged as exc:
+            self._damaged(Damage(start, end, "chunk", str(exc), t_lo=ci.message_start_time,
+                                 t_hi=ci.message_end_time, t_exact=True,
+                                 channels=frozenset(ci.message_index_offsets) or None))
+            return []
+
+    def _indexed_messages(self, wanted: set[int] | None
+                          ) -> Iterator[tuple[ChunkIndex, Message]]:
+        """(its chunk's index, message) in log-time order (file order among equal times): a chunk
+        is opened when the merge reaches its first log time, as mcap's own reader does."""
+        heap = [(ci.message_start_time, 0, ci.chunk_start_offset, 0, ci)
+                for n, ci in enumerate(self._chunks)
+                if wanted is None or not ci.message_index_offsets
+                or wanted & set(ci.message_index_offsets)]
+        heapq.heapify(heap)
+        while heap:
+            _, kind, start, k, item = heapq.heappop(heap)
+            if kind == 1:
+                yield item
+                continue
+            for k, record in enumerate(self._chunk_records(item)):
+                if isinstance(record, Message) and (wanted is None
+                                                    or record.channel_id in wanted):
+                    heapq.heappush(heap, (record.log_time, 1, start, k, (item, record)))
+
+    # ------------------------------------------------------------------ record by record
+    def _walk(self) -> Iterator[tuple[int, int, Any, list[Any] | None]]:
+        """(start, end, record, the records inside it for a chunk) of every record of the data
+        section that passes its checks, in file order; Damage for those that do not. Ends at
+        DataEnd (checking the data section's CRC), at a cut (``self._cut``) or where the
+        record boundaries are lost after a damaged record."""
+        f, size = self._file, self._size
+        f.seek(size - len(MCAP_MAGIC))
+        claims_complete = f.read() == MCAP_MAGIC
+        pos, crc, header = len(MCAP_MAGIC), zlib.crc32(MCAP_MAGIC), None
+        self._cut, self._data_crc_failed = False, False
+        suspect = None          # start of the first record after a damaged one, till one proves
+        while True:
+            f.seek(pos)
+            head = f.read(RECORD_HEAD)
+            opcode, length = struct.unpack("<BQ", head) if len(head) == RECORD_HEAD else (0, 0)
+            end = pos + RECORD_HEAD + length
+            if len(head) < RECORD_HEAD or end > size:
+                if header is None and claims_complete:
+                    raise RecordingError(f"{self.path}: its MCAP header is damaged (its "
+                                         "length runs past the end of the file): refused")
+                if not claims_complete or pos >= size - len(MCAP_MAGIC):
+                    self._cut = True
+                    return
+                self._damaged(Damage(suspect if suspect is not None else pos, size,
+                                     "rest of the file", f"a record at byte {pos} states "
+                                     f"{length} bytes, past the end of the file"), quiet=True)
+                return
+            body = f.read(length)
+            try:
+                if opcode not in DATA_OPCODES or (opcode == Opcode.HEADER) != (header is None):
+                    raise Damaged(f"opcode {opcode:#04x} does not belong there")
+                record = parse(opcode, body)
+                inner = open_chunk(record) if opcode == Opcode.CHUNK else None
+                proven = False
+                if opcode == Opcode.HEADER:
+                    header = record
+                elif opcode == Opcode.CHUNK:
+                    proven = record.uncompressed_crc != 0
+                elif opcode == Opcode.ATTACHMENT:
+                    check_attachment(body)
+                    proven = int.from_bytes(body[-4:], "little") != 0
+                elif opcode == Opcode.METADATA:
+                    proven = check_metadata(record, header)
+                elif opcode == Opcode.DATA_END:
+                    proven = self._footer_points_at(end)
+                if suspect is not None and not proven and opcode != Opcode.MESSAGE_INDEX:
+                    raise Damaged("the record boundaries are lost after a damaged record")
+                if proven:
+                    suspect = None
+            except Damaged as exc:
+                if header is None:
+                    raise RecordingError(f"{self.path}: its MCAP header is damaged ({exc}): "
+                                         "refused") from None
+                if suspect is not None:
+                    self._damaged(Damage(suspect, size, "rest of the file", f"no record from "
+                                         f"byte {suspect} on proves itself ({exc})"), quiet=True)
+                    return
+                self._damaged(Damage(pos, end, _kind(opcode), str(exc)), quiet=True)
+                suspect = pos = end
+                crc = zlib.crc32(body, zlib.crc32(head, crc))
+                continue
+            if opcode == Opcode.DATA_END:
+                self._data_crc_failed = bool(record.data_section_crc) \
+                    and record.data_section_crc != crc
+                return
+            crc = zlib.crc32(body, zlib.crc32(head, crc))
+            yield pos, end, record, inner
+            pos = end
+
+    def _footer_points_at(self, summary_start: int) -> bool:
+        """True when the file's footer puts the summary at ``summary_start`` (or has none and
+        follows right there): a DataEnd found there is where the writer put it."""
+        footer_at = self._size - len(MCAP_MAGIC) - FOOTER_SIZE
+        try:
+            opcode, body = read_record(self._file, footer_at, footer_at + FOOTER_SIZE)
+            footer = parse(opcode, body) if opcode == Opcode.FOOTER else None
+        except Damaged:
+            return False
+        return footer is not None and (footer.summary_start == summary_start
+                                       or footer.summary_start == 0 and footer_at == summary_start)
+
+    def _scan(self) -> Index:
+        """The index of a file without a usable summary, from one streaming pass (no decoding);
+        the damage found is reported at its end, with the time range it lost (between the good
+        messages on either side)."""
+        index = Index(profile=None, schemas={}, channels={}, counts={}, metadata={},
+                      recovered=True)
+        counts, last = index.counts, index.last_ns
+        last_t, seen, waiting = None, 0, []      # waiting: damage without its upper bound
+
+        def bound_new_damage() -> None:          # found before the record just read
+            nonlocal seen
+            for k in range(seen, len(self.damage)):
+                self.damage[k] = replace(self.damage[k], t_lo=last_t)
+                waiting.append(k)
+            seen = len(self.damage)
+
+        for start, end, record, inner in self._walk():
+            bound_new_damage()
+            index.records += 1
+            for r in (inner if inner is not None else [record]):
+                if isinstance(r, Message):
+                    for k in waiting:
+                        self.damage[k] = replace(self.damage[k], t_hi=r.log_time)
+                    waiting.clear()
+                    last_t = r.log_time
+                    if r.channel_id not in index.channels:
+                        self._orphan(r.channel_id)
+                        continue
+                    counts[r.channel_id] = counts.get(r.channel_id, 0) + 1
+                    last[r.channel_id] = max(last.get(r.channel_id, 0), r.log_time)
+                elif isinstance(r, Channel):
+                    index.channels[r.id] = r
+                elif isinstance(r, Schema):
+                    index.schemas[r.id] = r
+            if isinstance(record, Header):
+                index.profile, index.library = record.profile, record.library
+            elif isinstance(record, Attachment):
+                index.attachments.append((start, end))
+            elif isinstance(record, Metadata):
+                index.metadata_records.append((record.name, dict(record.metadata)))
+        bound_new_damage()
+        index.complete = not self._cut
+        index.metadata = dict(index.metadata_records)
+        if index.profile is None:
             raise RecordingError(f"{self.path} was cut short inside its MCAP header: nothing "
                                  "to read")
+        for d in self.damage:
+            self._warn(d.line(self.path))
+        if self._data_crc_failed and not self.damage:
+            self._refuse_unplaced(False)
+        return index
 
+    # ------------------------------------------------------------------ public
     @property
     def recovered(self) -> bool:
         """True when read record by record (no valid summary: e.g. cut short by a kill)."""
@@ -208,8 +419,10 @@ class Recording:
         if name not in self.index.metadata:
             where = (f" in the {self.index.records} complete records before the cut"
                      if self.cut_short else "")
-            raise RecordingError(f"{self.path} has no '{name}' metadata record{where}: not a "
-                                 "recording of the twin node")
+            lost = " (it was damaged)" if any(d.kind == f"metadata record {name!r}"
+                                              for d in self.damage) else ""
+            raise RecordingError(f"{self.path} has no '{name}' metadata record{where}{lost}: "
+                                 "not a readable recording of the twin node")
         return self.index.metadata[name]
 
     def cut_warning(self, topics: Iterable[str] | None = None, *, doing: str = "reading"
@@ -223,61 +436,76 @@ class Recording:
                  if cid in self.index.channels
                  and (wanted is None or self.index.channels[cid].topic in wanted)]
         what = ("was cut short (no summary)" if not self.index.complete else
-                "has no valid summary section")
+                f"has no usable summary ({self._no_summary})")
         upto = f" up to t = {max(times) * 1e-9:.6g} s" if times else ""
         return (f"warning: {self.path} {what}: {doing} the {self.index.message_count(wanted)} "
                 f"complete messages{upto}, read record by record")
 
+    def raw_messages(self, topics: Iterable[str] | None = None
+                     ) -> Iterator[tuple[Channel, Message]]:
+        """(channel, message) on ``topics`` (all with None), undecoded: in log-time order
+        through the summary, else in file order; damaged parts skipped (see the module)."""
+        for _, _, channel, message in self._located(topics):
+            yield channel, message
+
+    def _located(self, topics: Iterable[str] | None
+                 ) -> Iterator[tuple[int, int, Channel, Message]]:
+        """(start, end of the record that holds it, channel, message): raw_messages'."""
+        channels = self.index.channels
+        wanted = None if topics is None else {cid for cid, c in channels.items()
+                                              if c.topic in set(topics)}
+        if self._indexed is not None:
+            for ci, message in self._indexed_messages(wanted):
+                channel = channels.get(message.channel_id)
+                if channel is None:
+                    self._orphan(message.channel_id)
+                    continue
+                yield ci.chunk_start_offset, ci.chunk_start_offset + ci.chunk_length, \
+                    channel, message
+            return
+        for start, end, record, inner in self._walk():
+            for r in (inner if inner is not None else [record]):
+                if isinstance(r, Message) and r.channel_id in channels \
+                        and (wanted is None or r.channel_id in wanted):
+                    yield start, end, channels[r.channel_id], r
+
+    def _orphan(self, channel_id: int) -> None:
+        """A message whose channel record is not there: skipped, said once per channel."""
+        if channel_id not in self._orphans:
+            self._warn(f"warning: {self.path}: messages on channel {channel_id} skipped: its "
+                       "channel record was lost with a damaged part (or never written)")
+        self._orphans[channel_id] = self._orphans.get(channel_id, 0) + 1
+
     def messages(self, topics: Iterable[str] | None = None
                  ) -> Iterator[tuple[Schema | None, Channel, Message, Any]]:
-        """(schema, channel, message, decoded message) on ``topics`` (all with None): in
-        log-time order through the summary, else every complete message in file order."""
-        wanted = None if topics is None else list(topics)
-        if self._reader is not None:
-            try:
-                yield from self._reader.iter_decoded_messages(topics=wanted,
-                                                              log_time_order=True)
-            except McapError as exc:
-                raise RecordingError(f"{self.path}: cannot read the messages "
-                                     f"({type(exc).__name__}: {exc})") from exc
-            return
+        """(schema, channel, message, decoded message), as :meth:`raw_messages` gives them; a
+        message that does not decode is skipped as damage (its channel, its time)."""
         factory = DecoderFactory()
         decoders: dict[int, Any] = {}
-        for schema, channel, message in self._streamed(wanted):
+        for start, end, channel, message in self._located(topics):
+            schema = self.index.schemas.get(channel.schema_id)
             decoder = decoders.get(channel.id)
             if decoder is None:
                 decoder = factory.decoder_for(channel.message_encoding, schema)
                 if decoder is None:
                     raise RecordingError(f"{self.path}: topic {channel.topic} has no "
-                                         "decodable schema before its first message")
+                                         "decodable schema")
                 decoders[channel.id] = decoder
-            yield schema, channel, message, decoder(message.data)
+            try:
+                decoded = decoder(message.data)
+            except Exception as exc:   # whatever the CDR decoder raises on bytes it cannot read
+                self._damaged(Damage(start, end, f"message on {channel.topic}",
+                                     f"it does not decode ({type(exc).__name__}: {exc})",
+                                     t_lo=message.log_time, t_hi=message.log_time,
+                                     t_exact=True, channels=frozenset({channel.id})))
+                continue
+            yield schema, channel, message, decoded
 
-    def records(self) -> Iterator[Any]:
-        """Every complete record in file order (header, schemas, channels, messages, metadata,
-        attachments; chunks opened), also of a complete file: what ``recover`` copies."""
-        return iter(CompleteRecords(self.path))
-
-    def _streamed(self, topics: list[str] | None
-                  ) -> Iterator[tuple[Schema | None, Channel, Message]]:
-        wanted = None if topics is None else set(topics)
-        schemas: dict[int, Schema] = {}
-        channels: dict[int, Channel] = {}
-        for record in CompleteRecords(self.path):
-            if isinstance(record, Message):
-                channel = channels.get(record.channel_id)
-                if channel is None:
-                    if wanted is None:
-                        raise RecordingError(f"{self.path}: a message on channel "
-                                             f"{record.channel_id} comes before its channel")
-                    continue      # MCAP puts a channel before its messages; not wanted
-                if wanted is not None and channel.topic not in wanted:
-                    continue
-                yield schemas.get(channel.schema_id), channel, record
-            elif isinstance(record, Schema):
-                schemas[record.id] = record
-            elif isinstance(record, Channel):
-                channels[record.id] = record
+    def attachments(self) -> Iterator[Attachment]:
+        """Every attachment that passed its CRC, in file order."""
+        for start, end in self.index.attachments:
+            _, body = read_record(self._file, start, end)
+            yield check_attachment(body)
 
     def close(self) -> None:
         """Close the file (again: nothing)."""
@@ -292,10 +520,19 @@ class Recording:
         self.close()
 
 
+def _kind(opcode: int) -> str:
+    """A damaged record's name in a warning."""
+    try:
+        return {Opcode.CHUNK: "chunk", Opcode.METADATA: "metadata record"}.get(
+            opcode, f"{Opcode(opcode).name.lower().replace('_', ' ')} record")
+    except ValueError:
+        return "record"
+
+
 def open_recording(path: str | Path) -> Recording:
     """Open a recording for reading (RecordingError when it cannot be read at all)."""
     return Recording(path)
 
 
-__all__ = ["CompleteRecords", "Index", "MCAP_MAGIC", "Recording", "RecordingError",
-           "mcap_file", "open_recording"]
+__all__ = ["Damage", "Index", "MCAP_MAGIC", "Recording", "RecordingError", "mcap_file",
+           "open_recording"]

@@ -23,7 +23,8 @@ Reading: by the shared reader (``reader.py``): a cleanly closed file through its
 cut short, e.g. by SIGKILL, which the recorder leaves with every completed chunk intact -- by a
 streaming pass over its complete records, in file order; replay then warns on stderr and
 ``ReplaySummary.recovered`` is True. It makes two passes (topics and counts first, then the
-messages), so memory stays bounded. A file that does not start with the MCAP magic, or whose
+messages), so memory stays bounded. A damaged part is skipped with a warning (the reader's)
+and counted in ``ReplaySummary.note``. A file that does not start with the MCAP magic, or whose
 complete part holds no cloud message, is refused.
 """
 from __future__ import annotations
@@ -62,6 +63,7 @@ class ReplaySummary:
     namespace: str                   # "" for the root namespace
     rrd: Path | None                 # the file written, if any
     recovered: bool = False          # True: no valid summary, read by streaming its records
+    note: str = ""                   # the reader's count of damaged parts skipped, or ""
 
     @property
     def span(self) -> float:
@@ -237,6 +239,8 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
             if recording.cut_short:
                 raise ReplayError(f"{path} was cut short (no summary) after {index.records} "
                                   f"complete records: {exc}") from None
+            if recording.damage:
+                raise ReplayError(f"{path}, its damaged parts skipped: {exc}") from None
             raise
         sphere_radius, meta = _radius(index.metadata, path, radius)
         warning = recording.cut_warning(_wanted(topics), doing="replaying")
@@ -278,4 +282,5 @@ def _replay(mcap_path: str | Path, *, rrd: str | Path | None, spawn: bool, veloc
         raise ReplayError(f"{topics.cloud} in {path} has no messages: nothing to replay")
     return ReplaySummary(frames=frames, entities=tuple(sorted(sink.logged)),
                          t_start=t_first * 1e-9, t_end=t_last * 1e-9,
-                         namespace=topics.namespace, rrd=rrd_path, recovered=index.recovered)
+                         namespace=topics.namespace, rrd=rrd_path, recovered=index.recovered,
+                         note=recording.damage_note())

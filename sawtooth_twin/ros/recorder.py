@@ -25,7 +25,9 @@ Convention of the sawtooth_twin node:
   ``ros2 bag record --use-sim-time`` gives), so a replay lines up with the simulation clock;
 - topic names fully qualified (``/particles``, ``/twin/particles/cloud``, ``/clock``);
 - one metadata record named ``sawtooth_twin`` with string values (the node fills
-  ``scene_yaml``, ``radius``, ``frame_id``, ``version``).
+  ``scene_yaml``, ``radius``, ``frame_id``, ``version``); the recorder adds ``crc32`` to every
+  metadata record (``metadata_crc.py``: its check, and the header's), and writes the data
+  section's CRC in DataEnd, so that a reader can tell a damaged record from an intact one.
 
 rosbag2 also writes a ``rosbag2`` metadata record and a ``metadata.yaml`` beside the file; this
 recorder writes neither (every reader used here works from the MCAP records alone).
@@ -58,6 +60,7 @@ from rclpy.serialization import serialize_message
 from rclpy.validate_full_topic_name import validate_full_topic_name
 
 from .interface import type_name
+from .metadata_crc import CRC_KEY, metadata_crc
 
 PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
@@ -299,16 +302,20 @@ class McapRecorder:
             raise FileExistsError(f"{self.path} exists; pass overwrite=True to replace it") \
                 from None
         self._stream = _WriteThrough(raw)
+        # the data section's CRC too (mcap's default leaves it out): with it a reader knows
+        # whether anything outside the chunks' own CRCs changed
         self._writer = Writer(self._stream, chunk_size=chunk_size,
-                              compression=_COMPRESSION[compression])
+                              compression=_COMPRESSION[compression], enable_data_crcs=True)
         self._flush_interval = flush_interval
         self._lock = threading.Lock()
         self._topics: dict[str, tuple[int, type, str]] = {}  # topic -> (channel, type, qos yaml)
         self._sequence: dict[int, int] = {}
         self._schemas: dict[str, int] = {}
-        self._writer.start(profile=PROFILE, library=_library())
+        library = _library()
+        self._writer.start(profile=PROFILE, library=library)
         for name, record in records.items():
-            self._writer.add_metadata(name, record)
+            self._writer.add_metadata(name, {**record, CRC_KEY: metadata_crc(
+                PROFILE, library, name, record)})
         self._writer.flush()
         self._last_flush = time.monotonic()
         self.closed = False
@@ -321,6 +328,9 @@ class McapRecorder:
             if not isinstance(name, str) or not isinstance(record, dict):
                 raise TypeError(f"metadata must map a string name to a dict, got {name!r}: "
                                 f"{record!r}")
+            if CRC_KEY in record:
+                raise ValueError(f"metadata[{name!r}] has the key {CRC_KEY!r}, which the "
+                                 "recorder writes itself (the record's check)")
             for key, value in record.items():
                 if not isinstance(key, str) or not isinstance(value, str):
                     raise TypeError(f"metadata[{name!r}] must map strings to strings (MCAP "

@@ -12,12 +12,13 @@ import time
 from pathlib import Path
 
 import pytest
+from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Message
+from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
 
 from sawtooth_twin.cli import main
-from sawtooth_twin.recording.reader import CompleteRecords
 from sawtooth_twin.recording.verify import reproduce
 from tests.support import ROOT
 
@@ -49,15 +50,20 @@ def killed(tmp_path_factory) -> Path:
 
 def streamed(path: Path) -> tuple[list[tuple], bool]:
     """(topic, log time, publish time, sequence, bytes) of every complete message, file
-    order, read by mcap's stream reader; and whether the file was cut."""
+    order, read by mcap's own stream reader (CRCs checked; it stops at the cut with an error);
+    and whether the file was cut."""
     channels, out = {}, []
-    records = CompleteRecords(path)
-    for r in records:
-        if isinstance(r, Message):
-            out.append((channels[r.channel_id], r.log_time, r.publish_time, r.sequence, r.data))
-        elif isinstance(r, Channel):
-            channels[r.id] = r.topic
-    return out, records.cut
+    with open(path, "rb") as f:
+        try:
+            for r in StreamReader(f, validate_crcs=True).records:
+                if isinstance(r, Message):
+                    out.append((channels[r.channel_id], r.log_time, r.publish_time, r.sequence,
+                                r.data))
+                elif isinstance(r, Channel):
+                    channels[r.id] = r.topic
+        except McapError:          # the incomplete record at the cut (EndOfFile)
+            return out, True
+    return out, False
 
 
 def test_recover_makes_a_killed_recording_complete_and_indexed(killed, tmp_path):

@@ -19,7 +19,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray
 from mcap.exceptions import EndOfFile
 from mcap.reader import make_reader
-from mcap.records import Message
+from mcap.records import DataEnd, Message
 from mcap.stream_reader import StreamReader
 from rclpy.duration import Duration, Infinite
 from rclpy.qos import (
@@ -36,6 +36,7 @@ from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
+from sawtooth_twin.ros.metadata_crc import metadata_crc
 from sawtooth_twin.ros.recorder import McapRecorder, message_definition, qos_metadata, type_hash
 from tests.support import kill_writer_when
 
@@ -186,8 +187,25 @@ def test_header_summary_and_metadata(recording):
         assert summary.statistics.channel_count == len(topics())
         assert summary.statistics.schema_count == len(TYPES)
         assert len(summary.chunk_indexes) > 1  # 16 KiB chunks: several
+        header = reader.get_header()
+        # each record as given, and its check: the CRC-32 of header and record (issue 24)
         assert {(m.name, tuple(sorted(m.metadata.items()))) for m in reader.iter_metadata()} \
-            == {(k, tuple(sorted(v.items()))) for k, v in meta.items()}
+            == {(k, tuple(sorted({**v, "crc32": metadata_crc(header.profile, header.library,
+                                                             k, v)}.items())))
+                for k, v in meta.items()}
+        assert metadata_crc(header.profile, header.library, "sawtooth_twin",
+                            {**meta["sawtooth_twin"], "radius": "0.007"}) \
+            != metadata_crc(header.profile, header.library, "sawtooth_twin",
+                            meta["sawtooth_twin"])
+    with open(path, "rb") as f:   # the data section's CRC is written, and right: mcap's own
+        records = list(StreamReader(f, validate_crcs=True).records)   # check raises if not
+    (data_end,) = [r for r in records if isinstance(r, DataEnd)]
+    assert data_end.data_section_crc != 0
+    with pytest.raises(ValueError, match="crc32"):   # the recorder's own key
+        McapRecorder(path.with_name("other.mcap"), metadata={"x": {"crc32": "0"}})
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
         for channel in summary.channels.values():
             assert set(channel.metadata) == {"offered_qos_profiles", "topic_type_hash"}
             t = topics()[channel.topic][0]
