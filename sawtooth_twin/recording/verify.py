@@ -102,8 +102,9 @@ def reproduce(path: str | Path) -> Comparison:
             else:
                 recorded = np.array([[p.position.x, p.position.y] for p in msg.poses])
                 if recorded.shape != twin.sim.positions.shape:
-                    raise RecordingError(f"{rec.path}: the frame at t = {message.log_time * 1e-9:.6g}"
-                                         f" s has {len(recorded)} poses, the recorded scene "
+                    raise RecordingError(f"{rec.path}: the frame at t = "
+                                         f"{message.log_time * 1e-9:.6g} s has {len(recorded)}"
+                                         f" poses, the recorded scene "
                                          f"{len(twin.sim.positions)} spheres")
                 worst = max(worst, float(np.max(np.abs(recorded - twin.sim.positions))))
                 frames += 1

@@ -61,6 +61,7 @@ from rclpy.validate_full_topic_name import validate_full_topic_name
 
 from .interface import type_name
 from .metadata_crc import CRC_KEY, metadata_crc
+from .record_file import Opener, RecordFile, RecordingFailed, open_unbuffered
 
 PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
@@ -222,32 +223,6 @@ def qos_metadata(qos: QoSProfile | Sequence[QoSProfile]) -> str:
 
 # --- the recorder ---------------------------------------------------------------------------
 
-class _WriteThrough:
-    """The file as the mcap writer's stream: each write goes to the OS at once (no user-space
-    buffer to lose on SIGKILL); the position is counted, not asked of the OS."""
-
-    def __init__(self, raw) -> None:
-        self._raw = raw
-        self._pos = 0
-
-    def write(self, data) -> int:
-        view = memoryview(data)
-        while view:
-            n = self._raw.write(view)
-            view = view[n:]
-        self._pos += len(data)
-        return len(data)
-
-    def tell(self) -> int:
-        return self._pos
-
-    def flush(self) -> None:
-        pass
-
-    def close(self) -> None:
-        self._raw.close()
-
-
 def _library() -> str:
     try:
         ours = version("sawtooth_twin")
@@ -263,11 +238,18 @@ class McapRecorder:
     chunk_size: bytes of (uncompressed) records after which a chunk is ended; flush_interval:
     wall seconds after which the chunk in progress is ended and written (0: after every write);
     metadata: MCAP metadata records, name -> {key: value} with string keys and values;
-    compression: "zstd", "lz4" or "none" (per chunk).
+    compression: "zstd", "lz4" or "none" (per chunk); open_file(path, mode): the raw binary
+    file to write (default unbuffered ``open``; a test gives one that fails).
 
-    Attributes: path; closed; message_count (messages written); flushed_count (messages
-    handed to the OS as of the last flush: a lower bound of what survives a kill, chunks that
-    filled up in between also survive).
+    A write error (ENOSPC, EIO, ...), or the file found removed at a flush or at close, stops
+    the recorder (``record_file.py``): the file is cut back to its complete chunks and closed,
+    ``failure`` says what happened, and the call that met it raises that
+    :class:`~.record_file.RecordingFailed` (once: the recorder is closed from then on). A write
+    error while opening raises OSError naming the file (nothing is left of it).
+
+    Attributes: path; closed; failure (None, or the RecordingFailed); message_count (messages
+    written); flushed_count (messages in the chunks handed whole to the OS: what survives a
+    kill or a failed write).
 
     Thread safe; a context manager (closing on exit).
     """
@@ -275,11 +257,11 @@ class McapRecorder:
     def __init__(self, path: str | Path, *, overwrite: bool = False, chunk_size: int = 65536,
                  flush_interval: float = 1.0,
                  metadata: dict[str, dict[str, str]] | None = None,
-                 compression: str = "zstd") -> None:
+                 compression: str = "zstd", open_file: Opener = open_unbuffered) -> None:
         self.path = Path(path)
         self.closed = True  # until the file is open
+        self.failure: RecordingFailed | None = None
         self.message_count = 0
-        self.flushed_count = 0
         if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size <= 0:
             raise ValueError(f"chunk_size must be a positive integer [bytes], got {chunk_size!r}")
         try:
@@ -297,14 +279,14 @@ class McapRecorder:
             raise FileNotFoundError(f"folder {self.path.parent} does not exist (for {self.path})")
         try:
             # "x": the existence check and the creation are one atomic step.
-            raw = open(self.path, "wb" if overwrite else "xb", buffering=0)
+            raw = open_file(self.path, "wb" if overwrite else "xb")
         except FileExistsError:
             raise FileExistsError(f"{self.path} exists; pass overwrite=True to replace it") \
                 from None
-        self._stream = _WriteThrough(raw)
+        self._file = RecordFile(self.path, raw)
         # the data section's CRC too (mcap's default leaves it out): with it a reader knows
         # whether anything outside the chunks' own CRCs changed
-        self._writer = Writer(self._stream, chunk_size=chunk_size,
+        self._writer = Writer(self._file, chunk_size=chunk_size,
                               compression=_COMPRESSION[compression], enable_data_crcs=True)
         self._flush_interval = flush_interval
         self._lock = threading.Lock()
@@ -312,11 +294,17 @@ class McapRecorder:
         self._sequence: dict[int, int] = {}
         self._schemas: dict[str, int] = {}
         library = _library()
-        self._writer.start(profile=PROFILE, library=library)
-        for name, record in records.items():
-            self._writer.add_metadata(name, {**record, CRC_KEY: metadata_crc(
-                PROFILE, library, name, record)})
-        self._writer.flush()
+        try:
+            self._writer.start(profile=PROFILE, library=library)
+            for name, record in records.items():
+                self._writer.add_metadata(name, {**record, CRC_KEY: metadata_crc(
+                    PROFILE, library, name, record)})
+            self._writer.flush()
+        except OSError as exc:
+            self._file.give_up(exc)
+            self.path.unlink(missing_ok=True)   # a header alone records nothing
+            raise OSError(exc.errno, f"cannot start the recording {self.path}: "
+                          f"{RecordingFailed(self.path, exc, 0, None).reason}") from None
         self._last_flush = time.monotonic()
         self.closed = False
 
@@ -411,34 +399,63 @@ class McapRecorder:
                                  f"{known}")
             channel = entry[0]
             self._sequence[channel] += 1
-            self._writer.add_message(channel_id=channel, log_time=log, data=data,
-                                     publish_time=pub, sequence=self._sequence[channel])
             self.message_count += 1
-            if time.monotonic() - self._last_flush >= self._flush_interval:
-                self._flush_locked()
+            self._file.handing(log)
+            try:
+                self._writer.add_message(channel_id=channel, log_time=log, data=data,
+                                         publish_time=pub, sequence=self._sequence[channel])
+                if time.monotonic() - self._last_flush >= self._flush_interval:
+                    self._flush_locked()
+            except OSError as exc:
+                raise self._stop(exc) from None
+
+    @property
+    def flushed_count(self) -> int:
+        """Messages in the chunks handed whole to the OS (what survives a kill)."""
+        return self._file.kept
 
     def _flush_locked(self) -> None:
+        """End the chunk in progress (OSError from the write); RecordingFailed, raised, when
+        the file was removed meanwhile (its data would go with it at close)."""
         self._writer.flush()  # ends the chunk in progress, if it holds a message
         self._last_flush = time.monotonic()
-        self.flushed_count = self.message_count
+        if self._file.removed():
+            raise self._stop(None)
+
+    def _stop(self, cause: OSError | None) -> RecordingFailed:
+        """Stop recording after a write error (``cause``) or a removed file (None)."""
+        self.closed = True
+        self.failure = self._file.give_up(cause)
+        return self.failure
 
     def flush(self) -> None:
         """End the chunk in progress and hand it to the OS now."""
         with self._lock:
             self._check_open()
-            self._flush_locked()
+            try:
+                self._flush_locked()
+            except OSError as exc:
+                raise self._stop(exc) from None
 
     def close(self) -> None:
-        """Write the last chunk and the summary and close the file; a second call does nothing."""
+        """Write the last chunk and the summary and close the file; a second call does nothing.
+        RecordingFailed when a write fails (or the file was removed) on the way: the file then
+        keeps its complete chunks, without a summary."""
         with self._lock:
             if self.closed:
                 return
-            self.closed = True
             try:
                 self._writer.finish()
-                self.flushed_count = self.message_count
-            finally:
-                self._stream.close()
+            except OSError as exc:
+                raise self._stop(exc) from None
+            except BaseException:   # not the disk's doing: still leave nothing open
+                self.closed = True
+                self._file.close()
+                raise
+            if self._file.removed():
+                raise self._stop(None)
+            self.closed = True
+            self._file.close()
 
     def __enter__(self) -> McapRecorder:
         return self
@@ -460,4 +477,5 @@ def _time_ns(name: str, value) -> int:
     return value
 
 
-__all__ = ["McapRecorder", "message_definition", "qos_metadata", "type_hash", "type_name"]
+__all__ = ["McapRecorder", "RecordingFailed", "message_definition", "qos_metadata", "type_hash",
+           "type_name"]
