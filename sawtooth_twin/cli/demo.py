@@ -94,6 +94,11 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
             commander.wait(timeout=10)
         except subprocess.TimeoutExpired:
             commander.kill()
+    from ..ros.record_file import RECORDING_FAILED  # the demo's own dependencies, as it runs
+    if status == RECORDING_FAILED:
+        print(f"sawtooth-twin demo: the twin ran, but its recording stopped (its ERROR line "
+              f"says why and what is kept): sawtooth-twin recover {mcap}", file=sys.stderr)
+        return status
     if status != 0:
         print(f"sawtooth-twin demo: the twin exited with status {status}", file=sys.stderr)
         return status

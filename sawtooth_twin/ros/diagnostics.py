@@ -2,13 +2,15 @@
 """What the twin node reports on ``/diagnostics``: one DiagnosticStatus named after the node (its
 fully qualified name, so each rig has its own), hardware id = its namespace, every value a
 finite number or a word; and the routine status, which puts every warning that holds into one
-message so that none hides another."""
+message so that none hides another. A recording that stopped on a write error is an ERROR from
+then on ("recording stopped: ..."), in every status the node sends, the twin running on."""
 from __future__ import annotations
 
 import math
 import time
 from typing import Callable
 
+from .input_pressure import InputPressure
 from .twin import Twin
 
 DIAGNOSTICS_PERIOD = 1.0  # [s of simulated time] between routine diagnostics
@@ -18,9 +20,13 @@ HEARTBEAT_PERIOD = 1.0  # [s wall] diagnostics at least this often while paused 
 class Health:
     """The node's counts that diagnostics report besides the twin's own state: refused inputs
     (``rejections``, the last one's text), frames published late against their wall-clock
-    schedule (paced runs only), the measured real-time factor; and when diagnostics are due."""
+    schedule (paced runs only), the measured real-time factor, the commands received and
+    dropped (``pressure``), why the recording stopped (``recording_stopped``, None while it
+    runs or when there is none); and when diagnostics are due."""
 
     def __init__(self) -> None:
+        self.pressure = InputPressure()
+        self.recording_stopped: str | None = None
         self.rejections = 0
         self.last_problem = ""
         self.measured_rtf: float | None = None  # [x real time], None until measured
@@ -53,10 +59,17 @@ class Health:
         quiet = time.monotonic() - self.last_sent_wall
         return standing and quiet >= 0.5 * HEARTBEAT_PERIOD or quiet >= 2.0 * HEARTBEAT_PERIOD
 
+    def standing(self, level: str, message: str) -> tuple[str, str]:
+        """(level, message) of a status sent at an event, with the error that stands: a
+        stopped recording makes every status ERROR and leads its message."""
+        if self.recording_stopped is None:
+            return level, message
+        return "ERROR", f"recording stopped: {self.recording_stopped}; {message}"
+
     def values(self, twin: Twin, *, paused: bool, real_time_factor: float,
-               live) -> dict[str, object]:
-        """The status values now (``live``: the rerun stream or None); marks them sent, which
-        starts the next lateness maximum."""
+               live, recorder=None) -> dict[str, object]:
+        """The status values now (``live``: the rerun stream or None; ``recorder``: the
+        McapRecorder or None); marks them sent, which starts the next lateness maximum."""
         sim = twin.sim
         drive = sim.drive
         values = {"simulated_time_s": twin.time,
@@ -68,6 +81,16 @@ class Health:
                   "stability": twin.unstable or "ok"}
         if self.measured_rtf is not None:  # left out until a second of running measured it
             values["real_time_factor"] = self.measured_rtf
+        rates = self.pressure.rates()
+        values.update(commands_received_per_s=rates.received_per_s,
+                      commands_dropped_per_s=rates.dropped_per_s,
+                      commands_received=self.pressure.received_total,
+                      commands_dropped=self.pressure.dropped_total)
+        if recorder is not None:
+            values["recording"] = (f"stopped: {self.recording_stopped}"
+                                   if self.recording_stopped is not None
+                                   else "closed" if recorder.closed else "writing")
+            values["recorded_messages"] = recorder.message_count
         if live is not None:
             c = live.counts()
             values.update(rerun_frames_sent=c.frames_sent, rerun_frames_dropped=c.frames_dropped,
@@ -83,22 +106,32 @@ class Health:
     def routine(self, twin: Twin, *, paused: bool, real_time_factor: float, live,
                 clock_topic: str, clocks: Callable[[], int]) -> tuple[str, str]:
         """The routine status (level, message): ERROR while unstable, OK "paused", else every
-        warning that holds (several clocks, behind real time, the rerun stream stopped or not
-        taken), joined into one WARN, or OK "running". ``clocks()`` counts the publishers on
+        warning that holds (several clocks, behind real time -- saying whether commands
+        arriving faster than it can apply them are why -- commands dropped, the rerun stream
+        stopped or not taken), joined into one WARN, or OK "running"; a stopped recording makes
+        it ERROR and leads (:meth:`standing`). ``clocks()`` counts the publishers on
         ``clock_topic``."""
         if twin.unstable is not None:
-            return "ERROR", f"simulation unstable: {twin.unstable}"
+            return self.standing("ERROR", f"simulation unstable: {twin.unstable}")
         if paused:
-            return "OK", "paused"
+            return self.standing("OK", "paused")
         warnings = []
         n = clocks()
         if n > 1:
             warnings.append(f"{n} publishers on {clock_topic}: sim-time nodes see several "
                             "clocks; remap /clock per rig (-r /clock:=clock)")
         rtf = self.measured_rtf
+        rates = self.pressure.rates()
+        flood = (f"commands arrive faster than it can apply them: {rates.received_per_s:.0f}/s "
+                 f"received, {rates.dropped_per_s:.0f}/s dropped on "
+                 f"{', '.join(rates.dropping)}")
         if real_time_factor > 0 and rtf is not None and rtf < 0.9 * real_time_factor:
-            warnings.append(f"running at {rtf:.2f} x real time, below the "
-                            f"{real_time_factor:g} asked")
+            behind = f"running at {rtf:.2f} x real time, below the {real_time_factor:g} asked"
+            warnings.append(f"{behind}, because {flood}" if rates.dropping else
+                            f"{behind}: the simulation is slower than asked (commands are not "
+                            f"why: {rates.received_per_s:.0f}/s, none dropped)")
+        elif rates.dropping:
+            warnings.append(flood)
         if live is not None:
             c = live.counts()
             if c.error is not None:
@@ -107,5 +140,5 @@ class Health:
                 warnings.append(f"rerun viewer at {live.url} not taking frames "
                                 f"({c.frames_dropped} dropped so far)")
         if warnings:
-            return "WARN", "; ".join(warnings)
-        return "OK", "running"
+            return self.standing("WARN", "; ".join(warnings))
+        return self.standing("OK", "running")

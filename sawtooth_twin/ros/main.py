@@ -68,14 +68,17 @@ def destroyed_on_error(node: rclpy.node.Node) -> Iterator[None]:
 
 def run(program: str, make_node: Callable[[], rclpy.node.Node], *,
         until_finished: Callable[[rclpy.node.Node], bool], args: list[str] | None,
-        refused: tuple[type[Exception], ...]) -> int:
+        refused: tuple[type[Exception], ...],
+        exit_status: Callable[[rclpy.node.Node], int] = lambda node: 0) -> int:
     """Create and spin one node; exit status 0 (also on SIGINT or SIGTERM), or 2 (one line on
-    stderr) when creating it raises one of ``refused``. With ``until_finished(node)`` true the
-    spin also ends when the node's ``finished`` future completes."""
+    stderr) when creating it raises one of ``refused``, or what ``exit_status(node)`` says once
+    the node is closed (a fault it ran through). With ``until_finished(node)`` true the spin
+    also ends when the node's ``finished`` future completes."""
     stop = StopRequest()
     previous = {s: signal.signal(s, stop) for s in SIGNALS}
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = executor = None
+    status = 0
     try:
         if stop.signal is None:
             stop.interrupt = True
@@ -107,8 +110,9 @@ def run(program: str, make_node: Callable[[], rclpy.node.Node], *,
             if close is not None:
                 close()  # its last log lines (the recording closed) ...
             time.sleep(ROSOUT_LINGER)  # ... leave before the node's rosout writer goes
+            status = exit_status(node)  # after closing, which may be what met the fault
             node.destroy_node()
         rclpy.try_shutdown()
         for s, handler in previous.items():
             signal.signal(s, handler)
-    return 0
+    return status

@@ -21,6 +21,14 @@ status 2 and one line naming the parameter and its range; at run time it is refu
 warning, a WARN diagnostic and a count in ``rejected_inputs``. ``amplitude`` and ``frequency``
 always show the drive in force, also after a command on the shaker topics.
 
+A recording that fails (a full disk, an I/O error, its folder removed) never stops the twin:
+the recorder keeps what is complete, one ERROR line names the file, the cause, the messages
+kept and ``sawtooth-twin recover FILE``, ``/diagnostics`` is ERROR "recording stopped: ..."
+from then on, the twin goes on simulating and publishing, and the program ends with exit status
+:data:`RECORDING_FAILED` (3) instead of 0. ``/diagnostics`` also counts the shaker commands
+received and dropped per second (``input_pressure.py``) and says when they are why the twin is
+behind its real-time factor.
+
 The class is thin: its parts are ``parameters.py`` (the table, declaring, the pre-set check),
 ``outputs.py`` (topics, recording, live stream), ``diagnostics.py`` (the status it reports),
 ``pacing.py`` (frames against the wall clock) and ``services.py`` (requests onto the node's
@@ -49,11 +57,12 @@ from ..errors import SceneError, SimulationUnstable
 from ..resources import find_scene
 from .commands import CommandRejected
 from .diagnostics import HEARTBEAT_PERIOD, Health
-from .interface import DRIVE_TOPICS
+from .interface import DRIVE_TOPICS, TOPICS
 from .main import destroyed_on_error, run
 from .outputs import Outputs
 from .pacing import MAX_TICK, Pacer
 from .parameters import ParameterGate, ParameterRefused, declare_parameters
+from .record_file import RECORDING_FAILED
 from .services import create_services, set_bool, trigger
 from .twin import Twin, with_drive
 
@@ -87,7 +96,8 @@ class TwinNode(Node):
 
             self.outputs = Outputs(self, self._on_command, frame_id=self.frame_id,
                                    radius=scene.particles.radius,
-                                   tracers=self.twin.sim.tracers.copy())
+                                   tracers=self.twin.sim.tracers.copy(),
+                                   on_recording_failed=self._on_recording_failed)
             create_services(self, {"reset": trigger(self.reset), "pause": set_bool(self.pause)})
             self.add_pre_set_parameters_callback(self.gate.before)
             self.add_on_set_parameters_callback(self._on_parameters)
@@ -128,6 +138,13 @@ class TwinNode(Node):
         return self.outputs.live if self.outputs is not None else None
 
     @property
+    def exit_status(self) -> int:
+        """What the program ends with: RECORDING_FAILED when the recording stopped on a write
+        error, else 0."""
+        failed = self.outputs is not None and self.outputs.recording_failure is not None
+        return RECORDING_FAILED if failed else 0
+
+    @property
     def rejections(self) -> int:
         """Refused inputs (commands and parameter updates) so far."""
         return self.health.rejections
@@ -164,9 +181,10 @@ class TwinNode(Node):
 
     # ------------------------------------------------------------------ diagnostics
     def _publish_diagnostics(self, level: str, message: str) -> None:
+        level, message = self.health.standing(level, message)
         values = self.health.values(self.twin, paused=self.paused,
                                     real_time_factor=self.pacer.real_time_factor,
-                                    live=self.live)
+                                    live=self.live, recorder=self.recorder)
         ns = self.twin.time_ns
         msg = ma.diagnostic_array([ma.Status(name=self.get_fully_qualified_name(), level=level,
                                              message=message,
@@ -180,6 +198,11 @@ class TwinNode(Node):
             self.twin, paused=self.paused, real_time_factor=self.pacer.real_time_factor,
             live=self.live, clock_topic=clock_topic,
             clocks=lambda: self.count_publishers(clock_topic)))
+
+    def _on_recording_failed(self, failure) -> None:
+        """The recording stopped (the ERROR line is logged): ERROR diagnostics from now on."""
+        self.health.recording_stopped = failure.reason
+        self._publish_diagnostics("ERROR", f"t = {self.twin.time:.6f} s: the twin runs on")
 
     def _on_heartbeat(self) -> None:
         if self.health.heartbeat_due(self.paused or self.twin.unstable is not None):
@@ -229,7 +252,8 @@ class TwinNode(Node):
         self.get_logger().warning(f"t = {self.twin.time:.6f} s: {text}")
         self._publish_diagnostics("WARN", text)
 
-    def _on_command(self, name: str, msg: Float64) -> None:
+    def _on_command(self, name: str, msg: Float64, info: dict) -> None:
+        self.health.pressure.received(TOPICS[name].name, info.get("publication_sequence_number"))
         ns = self.twin.time_ns
         self.outputs.record(name, msg, ns)  # every command received, as a bag would hold it
         try:
@@ -312,9 +336,11 @@ class TwinNode(Node):
 def main(args: list[str] | None = None) -> int:
     """Console script ``twin_node``: exit status 0 when ``duration`` is reached or on SIGINT
     or SIGTERM (recording closed), 2 when a parameter, the scene or the recording cannot
-    start (one line on stderr)."""
+    start (one line on stderr), 3 (RECORDING_FAILED) when the run ended either way but its
+    recording had stopped on a write error (the ERROR line said which and what is kept)."""
     return run("twin_node", TwinNode, until_finished=lambda node: True, args=args,
-               refused=(SceneError, SimulationUnstable, FileExistsError, FileNotFoundError))
+               refused=(SceneError, SimulationUnstable, OSError),
+               exit_status=lambda node: node.exit_status)
 
 
 if __name__ == "__main__":

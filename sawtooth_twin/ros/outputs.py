@@ -3,7 +3,8 @@
 subscriptions of the drive commands), and with every message published or received, the MCAP
 recording (``recorder.py``, rosbag2's conventions, log time = simulated time) and the live rerun
 stream (``viz/live.py``, which never blocks the node), when they are open. The messages
-themselves are built by ``msg_adapters`` from the twin's frames."""
+themselves are built by ``msg_adapters`` from the twin's frames. A recording that fails (a full
+disk, ...) stops with one ERROR line and a call of ``on_recording_failed``; the topics go on."""
 from __future__ import annotations
 
 import math
@@ -17,18 +18,24 @@ import msg_adapters as ma
 
 from ..engine.geometry import ChannelGeometry
 from .interface import TOPICS
-from .recorder import McapRecorder
+from .recorder import McapRecorder, RecordingFailed
 from .twin import Frame
 
 
 class Outputs:
-    """The node's publishers and subscriptions (``on_command(key, msg)`` gets each command),
-    the recording and the live stream; ``frame_id`` names the frame of the poses, clouds and
-    markers, ``radius`` [m] is the spheres' (their z), ``tracers`` marks the tracer spheres."""
+    """The node's publishers and subscriptions (``on_command(key, msg, info)`` gets each
+    command with rclpy's MessageInfo), the recording and the live stream; ``frame_id`` names
+    the frame of the poses, clouds and markers, ``radius`` [m] is the spheres' (their z),
+    ``tracers`` marks the tracer spheres; ``on_recording_failed(failure)`` hears of a recording
+    stopped by a write error (``recording_failure`` keeps it)."""
 
-    def __init__(self, node: Node, on_command: Callable[[str, Float64], None], *,
-                 frame_id: str, radius: float, tracers: np.ndarray) -> None:
+    def __init__(self, node: Node, on_command: Callable[[str, Float64, dict], None], *,
+                 frame_id: str, radius: float, tracers: np.ndarray,
+                 on_recording_failed: Callable[[RecordingFailed], None] = lambda f: None
+                 ) -> None:
         self._logger = node.get_logger()
+        self._on_recording_failed = on_recording_failed
+        self.recording_failure: RecordingFailed | None = None
         self.frame_id = frame_id
         self.radius = radius
         self.tracers = tracers
@@ -37,9 +44,9 @@ class Outputs:
         self.live = None  # a viz.live.LiveStream while streaming
         self.pubs = {key: node.create_publisher(t.type, t.name, t.qos)
                      for key, t in TOPICS.items() if not t.inbound}
-        self.subs = {key: node.create_subscription(t.type, t.name,
-                                                   lambda m, key=key: on_command(key, m), t.qos)
-                     for key, t in TOPICS.items() if t.inbound}
+        self.subs = {key: node.create_subscription(
+            t.type, t.name, lambda m, info, key=key: on_command(key, m, info), t.qos)
+            for key, t in TOPICS.items() if t.inbound}
         # fully qualified names, resolved once (the recorder needs one per message)
         self.topic_names = {key: end.topic_name
                             for key, end in {**self.pubs, **self.subs}.items()}
@@ -63,9 +70,19 @@ class Outputs:
     def close_recording(self) -> None:
         """Close the MCAP recording, if one is open, and log where it is."""
         if self.recorder is not None and not self.recorder.closed:
-            self.recorder.close()
+            try:
+                self.recorder.close()
+            except RecordingFailed as failure:
+                self._recording_failed(failure)
+                return
             self._logger.info(f"recording closed: {self.recorder.path} "
                               f"({self.recorder.message_count} messages)")
+
+    def _recording_failed(self, failure: RecordingFailed) -> None:
+        """The recorder stopped (it raises once): one ERROR line, then the node hears of it."""
+        self.recording_failure = failure
+        self._logger.error(str(failure))
+        self._on_recording_failed(failure)
 
     def close_live(self) -> None:
         """Send what the live stream holds (waiting a little for the viewer) and close it."""
@@ -81,10 +98,13 @@ class Outputs:
         to the recording and the live stream, if there are."""
         if self.recorder is not None and not self.recorder.closed:
             topic = self.topic_names[key]
-            if isinstance(msg, bytes):
-                self.recorder.write_serialized(topic, msg, log_time_ns=stamp_ns)
-            else:
-                self.recorder.write(topic, msg, log_time_ns=stamp_ns)
+            try:
+                if isinstance(msg, bytes):
+                    self.recorder.write_serialized(topic, msg, log_time_ns=stamp_ns)
+                else:
+                    self.recorder.write(topic, msg, log_time_ns=stamp_ns)
+            except RecordingFailed as failure:   # the twin runs on; the recording stops
+                self._recording_failed(failure)
         if self.live is not None:
             self.live.offer(key, msg, stamp_ns)
 

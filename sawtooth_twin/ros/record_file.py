@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import BinaryIO, Callable
 
 CHUNK_OPCODE = 0x06   # MCAP's chunk record; mcap's writer hands each chunk to write() alone
+RECORDING_FAILED = 3  # exit status of twin_node when its recording stopped on a write error
 Opener = Callable[[Path, str], BinaryIO]
 
 
