@@ -436,7 +436,8 @@ class Recording:
                  if cid in self.index.channels
                  and (wanted is None or self.index.channels[cid].topic in wanted)]
         what = ("was cut short (no summary)" if not self.index.complete else
-                f"has no usable summary ({self._no_summary})")
+                f"has no usable summary ({self._no_summary})" if self._no_summary else
+                "was cut short after its data section (no summary)")
         upto = f" up to t = {max(times) * 1e-9:.6g} s" if times else ""
         return (f"warning: {self.path} {what}: {doing} the {self.index.message_count(wanted)} "
                 f"complete messages{upto}, read record by record")
