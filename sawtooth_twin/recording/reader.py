@@ -169,17 +169,17 @@ class Recording:
         return f"; {n} damaged part{'s' * (n != 1)} skipped (see the warnings)" if n else ""
 
     def _refuse_unplaced(self, readable_on: bool) -> None:
-        """The data section fails its CRC and no damaged part explains it."""
-        where = ("every chunk passes its own CRC; the damage is outside them (in an index or "
-                 "a record header)")
+        """The data section fails its CRC and no damaged part explains it: read on with a
+        warning when every record the commands read checked (``readable_on``), else refuse."""
         if readable_on:
-            self._warn(f"warning: {self.path}: its data section fails its CRC, but {where}, "
-                       "and every chunk and metadata record the commands read passes its own "
-                       "check: reading on")
+            self._warn(f"warning: {self.path}: its data section fails its CRC, but every chunk "
+                       "and metadata record passes its own check: the damage lies in bytes no "
+                       "command reads (an index, a record header); reading on")
             return
-        raise RecordingError(f"{self.path} is damaged: its data section fails its CRC and "
-                             f"{where}, where it may hit what carries no check of its own "
-                             "(metadata, header, record boundaries): refused")
+        raise RecordingError(f"{self.path} is damaged: its data section fails its CRC while "
+                             "every chunk passes its own, so the damage is outside the chunks, "
+                             "where it may hit what carries no check of its own (metadata, the "
+                             "header, record boundaries): refused")
 
     # ------------------------------------------------------------------ through the summary
     def _header(self) -> Header:
@@ -219,7 +219,9 @@ class Recording:
         for ai in summary.attachment_indexes:
             try:
                 opcode, body = read_record(self._file, ai.offset, ai.offset + ai.length)
-                check_attachment(body if opcode == Opcode.ATTACHMENT else b"")
+                if opcode != Opcode.ATTACHMENT:
+                    raise Damaged(f"opcode {opcode:#04x} where its index has an attachment")
+                check_attachment(body)
                 index.attachments.append((ai.offset, ai.offset + ai.length))
             except Damaged as exc:
                 self._damaged(Damage(ai.offset, ai.offset + ai.length,
@@ -255,7 +257,7 @@ class Recording:
         """(its chunk's index, message) in log-time order (file order among equal times): a chunk
         is opened when the merge reaches its first log time, as mcap's own reader does."""
         heap = [(ci.message_start_time, 0, ci.chunk_start_offset, 0, ci)
-                for n, ci in enumerate(self._chunks)
+                for ci in self._chunks
                 if wanted is None or not ci.message_index_offsets
                 or wanted & set(ci.message_index_offsets)]
         heapq.heapify(heap)
