@@ -29,5 +29,5 @@ def run(args: argparse.Namespace) -> int:
         print(f"sawtooth-twin picture: {exc}", file=sys.stderr)
         return 2
     print(f"written {pic.png}: t = {pic.time:.6g} s, {pic.spheres} spheres, "
-          f"{pic.tracers} tracers")
+          f"{pic.tracers} tracers{pic.note}")
     return 0

@@ -28,13 +28,15 @@ CELL_COLOUR = "0.75"
 
 @dataclass(frozen=True)
 class Picture:
-    """What was drawn: the PNG, the frame's simulated time [s], spheres and tracers, and the
-    drift speed [m/s] recorded up to that frame (NaN before the first)."""
+    """What was drawn: the PNG, the frame's simulated time [s], spheres and tracers, the
+    drift speed [m/s] recorded up to that frame (NaN before the first), and the reader's count
+    of damaged parts skipped ('' or '; N damaged parts skipped ...')."""
     png: Path
     time: float
     spheres: int
     tracers: int
     drift: float
+    note: str = ""
 
 
 def draw_frame(mcap_path: str | Path, png: str | Path, *, at: float | None = None,
@@ -50,7 +52,11 @@ def draw_frame(mcap_path: str | Path, png: str | Path, *, at: float | None = Non
     with open_recording(mcap_path) as rec:
         meta = rec.metadata()
         ns = meta.get("namespace", "").rstrip("/")  # the root namespace is "/"
-        radius = float(meta["radius"])
+        try:
+            radius = float(meta["radius"])
+        except (KeyError, ValueError):
+            raise RecordingError(f"{rec.path}: the sawtooth_twin metadata has no radius "
+                                 f"[m] (got {meta.get('radius')!r})") from None
         topics = {key: TOPICS[key].under(ns) for key in ("cloud", "markers", "drift")}
         cloud = markers = None
         drift, t_frame = math.nan, math.nan
@@ -64,6 +70,7 @@ def draw_frame(mcap_path: str | Path, png: str | Path, *, at: float | None = Non
                 drift = float(msg.data)
             else:
                 cloud, t_frame = msg, t
+        note = rec.damage_note()
     if cloud is None:
         when = f" at or before t = {at:g} s" if at is not None else ""
         raise RecordingError(f"{mcap_path}: no {topics['cloud']} message{when}: nothing to draw")
@@ -72,7 +79,7 @@ def draw_frame(mcap_path: str | Path, png: str | Path, *, at: float | None = Non
     _draw(png, arrays, lines, radius=radius, dpi=dpi,
           title=_title(t_frame, len(arrays["x"]), int(arrays["tracer"].sum()), drift))
     return Picture(png=png, time=t_frame, spheres=len(arrays["x"]),
-                   tracers=int(arrays["tracer"].sum()), drift=drift)
+                   tracers=int(arrays["tracer"].sum()), drift=drift, note=note)
 
 
 def _title(t: float, spheres: int, tracers: int, drift: float) -> str:

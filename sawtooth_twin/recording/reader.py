@@ -1,6 +1,6 @@
 """Reading a twin recording (MCAP), complete, cut short or damaged: the one reader that
-``replay``, ``verify``, ``recover`` and the demo share, so that they all read a file the same
-way. Every record it uses passes its checks first (``integrity.py``).
+``replay``, ``verify``, ``recover``, ``picture`` and the demo share, so that they all read a file
+the same way. Every record it uses passes its checks first (``integrity.py``).
 
 A cleanly closed file is read through its summary (after the footer's CRC): chunks found by
 the summary's chunk index, messages in log-time order. The data section's CRC, where the

@@ -152,6 +152,8 @@ def test_a_damaged_chunk_is_skipped_named_and_counted(original, tmp_path, capsys
         status, out, err = run(capsys, "recover", str(path), "--out", str(fixed), "--overwrite")
         assert status == 0 and named in err and "1 damaged part skipped" in out
         assert contents(fixed)[2] == truth - lost      # all the rest, unchanged
+        status, out, err = run(capsys, "picture", str(path), "--png", str(tmp_path / "f.png"))
+        assert status == 0 and named in err and "1 damaged part skipped" in out
 
 
 def test_a_damaged_chunk_in_a_file_cut_short(original, tmp_path, capsys):
