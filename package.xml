@@ -28,7 +28,8 @@
 
   <!-- Python packages, by their rosdep keys (rosdistro's rosdep/python.yaml). numba brings
        llvmlite, which the kernels also import; mcap-ros2-support is a pip key that brings mcap
-       and, through it, zstandard. rerun-sdk, dask, distributed and threadpoolctl have no
+       and, through it, zstandard and lz4 (its chunk compressors, which the recording reader
+       also calls itself). rerun-sdk, dask, distributed and threadpoolctl have no
        rosdep key: they are optional (sawtooth_twin/dependencies.py), pinned in
        requirements.txt. -->
   <exec_depend>python3-numpy</exec_depend>

@@ -25,7 +25,8 @@ PYTHON_KEYS = {
     "yaml": "python3-yaml", "tqdm": "python3-tqdm", "matplotlib": "python3-matplotlib",
     "llvmlite": "python3-numba",       # numba's own backend (Debian's python3-numba needs it)
     "mcap": "mcap-ros2-support", "mcap_ros2": "mcap-ros2-support",   # a pip key: mcap with it
-    "zstandard": "mcap-ros2-support",  # mcap's compression (mcap requires it)
+    "zstandard": "mcap-ros2-support",  # mcap's compressors (mcap requires both)
+    "lz4": "mcap-ros2-support",
 }
 VENDORED = {p.name for p in (ROOT / "vendor").iterdir() if (p / "package.xml").exists()}
 
