@@ -68,9 +68,14 @@ def test_a_parameter_call_made_as_soon_as_the_service_appears_is_answered(tmp_pa
         answered = time.monotonic() - appeared
         assert future.done() and answered < ANSWERED_WITHIN, f"answered after {answered:.1f} s"
         assert future.result().values[0].string_value == f"{tmp_path}/small.yaml"
-        starting = [message for t, message in statuses if t < appeared]
-        assert starting and all(m.startswith("starting") for m in starting), statuses
-        assert "compiling the engine for this scene" in starting[-1]
+        # 'starting' until it is ready, then never again (the service may be seen a moment
+        # after the first 'running' status: discovery of a service is not instant)
+        messages = [message for _, message in statuses]
+        ready = next((k for k, m in enumerate(messages) if not m.startswith("starting")),
+                     len(messages))
+        assert ready > 0 and "compiling the engine for this scene" in messages[0], messages
+        assert not any(m.startswith("starting") for m in messages[ready:]), messages
+        assert all(t < appeared for t, _ in statuses[:ready])
     finally:
         executor.shutdown()
         node.destroy_node()
