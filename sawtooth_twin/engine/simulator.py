@@ -530,10 +530,10 @@ class Simulator:
     def forget(self, *, samples_before: float, events_before: float) -> None:
         """Drop the drift samples logged before ``samples_before`` [s] and the contact events
         that ended before ``events_before`` [s] of simulated time, a logged chunk (one call's
-        worth) at a time: the logs otherwise grow with the run (the standard scene's events
-        take about 0.6 GB an hour), and a program that runs for days and reads only a recent
-        window (the twin) keeps its memory bounded. Observables asked about earlier times then
-        see only what is left."""
+        worth) at a time: the logs otherwise grow with the run (twin_node with the standard
+        scene grew by 0.55 GB in a simulated hour), and a program that runs for days and reads
+        only a recent window (the twin) keeps its memory bounded. Observables asked about
+        earlier times then see only what is left."""
         # each log is in time order, and each chunk is sorted by the column that ends it
         _drop_leading(self._sample_log, lambda c: c[-1, 0] < samples_before)
         step = events_before / self.dt

@@ -73,7 +73,8 @@ def test_a_parameter_call_made_as_soon_as_the_service_appears_is_answered(tmp_pa
         messages = [message for _, message in statuses]
         ready = next((k for k, m in enumerate(messages) if not m.startswith("starting")),
                      len(messages))
-        assert ready > 0 and "compiling the engine for this scene" in messages[0], messages
+        assert any("compiling the engine for this scene" in m for m in messages[:ready]), \
+            messages   # ('building the engine' before the scene's kernel is looked up)
         assert not any(m.startswith("starting") for m in messages[ready:]), messages
         assert all(t < appeared for t, _ in statuses[:ready])
     finally:

@@ -124,7 +124,7 @@ def test_failure_stops_the_twin_until_reset_and_the_clock_goes_on(standard):
 def test_a_long_running_twin_keeps_no_event_and_only_its_longest_window_of_samples(standard):
     """The twin reads no contact event and the drift samples of at most the longest window:
     after every frame the logs hold the events of that frame alone (before the fix they held
-    every event since the start: about 0.6 GB an hour of the standard scene)."""
+    every event since the start: twin_node grew by 0.55 GB in a simulated hour)."""
     twin = make_twin(standard)
     for _ in range(45):  # 1.5 s
         start = twin.sim.step_count
