@@ -1,5 +1,6 @@
+# SPDX-License-Identifier: MIT
 # Two commands for a newcomer: `make run` and `make test`. Both create .venv on first use from
-# the pinned requirements.lock.
+# the pinned requirements.lock, and compile the engine for the shipped scenes into its cache.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -8,10 +9,11 @@ export RERUN_TELEMETRY_ENABLED := false
 
 .PHONY: run run-live simulate test bench bench-lammps reproduce venv lock clean
 
-# ROS message packages no index serves as Jazzy wheels (tf2_msgs for /tf_static), vendored
-# and compiled into .venv by tools/build_interfaces.py (needs gcc and g++; it does nothing when
-# the install is up to date)
-INTERFACES := vendor/tf2_msgs
+# ROS interface packages no index serves as Jazzy wheels (tf2_msgs for /tf_static,
+# simulation_interfaces for the simulation standard's services), vendored and compiled into
+# .venv by tools/build_interfaces.py (needs gcc and g++; it does nothing when the install is up
+# to date)
+INTERFACES := vendor/tf2_msgs vendor/simulation_interfaces
 
 $(STAMP): requirements.lock setup.py setup.cfg package.xml tools/build_interfaces.py \
 		$(shell find $(INTERFACES) -type f)
@@ -20,6 +22,7 @@ $(STAMP): requirements.lock setup.py setup.cfg package.xml tools/build_interface
 	$(BIN)/python tools/build_interfaces.py $(INTERFACES)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
 		--no-build-isolation -e .
+	$(BIN)/sawtooth-twin compile
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -37,11 +40,13 @@ run-live: $(STAMP)
 simulate: $(STAMP)
 	$(BIN)/sawtooth-twin simulate --scene standard --duration 20
 
+# every core (pytest-xdist), a test file per worker at a time (tests/conftest.py)
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist loadfile
 
 bench: $(STAMP)
 	$(BIN)/python bench/engine_speed.py
+	$(BIN)/python bench/startup.py
 
 # Cross-check and speed against LAMMPS (needs `lmp`: apt-get install lammps); about 20 minutes.
 bench-lammps: $(STAMP)

@@ -1,5 +1,7 @@
+# SPDX-License-Identifier: MIT
 # Parameters of the twin node (twin_node --ros-args --params-file config/twin.yaml).
-# Ranges and descriptions: sawtooth_twin/node.py (PARAMETERS), also `ros2 param describe`.
+# Ranges and descriptions: sawtooth_twin/ros/parameters.py (PARAMETERS), the README's table, and
+# `ros2 param describe`.
 # Integers are accepted for the float parameters (duration: 5 is 5.0).
 /**:
   ros__parameters:
@@ -13,3 +15,4 @@
     frequency: 5.0             # initial drive frequency [Hz]
     drift_window: 5.0          # seconds averaged by drift_speed [s]
     frame_id: channel          # frame of poses, clouds and markers; one per rig (read only)
+    start_paused: false        # true: built, then wait for a play or a step (read only)

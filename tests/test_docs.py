@@ -10,15 +10,19 @@ from pathlib import Path
 
 from tests.support import ROOT
 
-DOCS = sorted([ROOT / "README.md", *(ROOT / "docs").rglob("*.md"), *(ROOT / "config").rglob("*.md")])
+DOCS = sorted([ROOT / "README.md", *(ROOT / "docs").rglob("*.md"),
+               *(ROOT / "config").rglob("*.md")])
 # What a path ends with (a file of the repository's kinds), or where it starts (a folder of it).
 EXTENSIONS = ("py", "md", "yaml", "yml", "csv", "png", "json", "txt", "xml", "rviz", "toml",
               "cfg", "ini", "lock", "msg")  # not mcap, rrd: recordings are never in the tree
 TOP = {p.name for p in ROOT.iterdir() if not p.name.startswith(".")}
 TOKEN = re.compile(r"`([^`\s]+)`|\]\(([^)\s]+)\)|(?<![\w/.`-])([\w./-]+\.(?:%s))(?![\w/`])"
                    % "|".join(EXTENSIONS))
-# Not paths of the repository: outputs of the commands (runs/, a user's own files), placeholders.
-NOT_OURS = re.compile(r"^(\.\w+$|runs/|/|~|\$|https?:|rerun|.*(\*|XXXX|<|>|\.\.\.))")
+# Not paths of the repository: outputs of the commands (runs/, a user's own files), the install
+# and workspace trees of a ROS build (share/, src/), placeholders, a Python example's ROS message
+# modules (`from geometry_msgs.msg import ...`).
+NOT_OURS = re.compile(r"^(\.\w+$|runs/|share/|src/|/|~|\$|https?:|rerun|\w+_(msgs|interfaces)\.msg$|"
+                      r".*(\*|XXXX|<|>|\.\.\.))")
 
 
 def braces(token: str) -> list[str]:
@@ -48,9 +52,10 @@ def named_paths(text: str) -> list[str]:
 
 
 def exists(doc: Path, path: str) -> bool:
-    """A path from the repository root, from the document's folder, or inside the package
-    (the docs name the layers' modules as ``engine/...``, ``ros/...``)."""
-    for base in (ROOT, doc.parent, ROOT / "sawtooth_twin"):
+    """A path from the repository root, from the document's folder, inside the package (the
+    docs name the layers' modules as ``engine/...``, ``ros/...``), or a launch file by its name
+    (as ``ros2 launch sawtooth_twin NAME`` takes it)."""
+    for base in (ROOT, doc.parent, ROOT / "sawtooth_twin", ROOT / "launch"):
         candidate = (base / path).resolve()
         if candidate.is_relative_to(ROOT) and candidate.exists():
             return True

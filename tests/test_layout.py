@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The package's layout as a map: its import graph has no cycle, the layers depend one way
 (engine <- studies; engine, viz <- ros <- recording; cli on top; msg_adapters pure), and an
 import inside a function says why it is deferred. Read from the sources with ``ast``, so a
@@ -18,7 +19,7 @@ PACKAGE = ROOT / "sawtooth_twin"
 # What each layer may import of the package (besides itself and the shared top-level modules:
 # errors, checks, resources, the package's __init__).
 SHARED = {"sawtooth_twin", "sawtooth_twin.errors", "sawtooth_twin.checks",
-          "sawtooth_twin.resources"}
+          "sawtooth_twin.resources", "sawtooth_twin.dependencies"}
 ALLOWED = {
     "engine": set(),
     "viz": set(),     # rerun only: the node streams through it, the replay writes through it

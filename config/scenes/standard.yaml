@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The paper's standard setup (Mobarakabadi et al., Table I and Sec. II-III), SI units, with
 # both of Table I's damping constants read one decade lower (docs/reproduction, "Three
 # readings": the decision and its evidence; Table I literally: paper_table1; only the wall's

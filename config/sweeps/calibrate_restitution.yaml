@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The calibration's sensitivity to the wall (docs/reproduction): Fig 2's dilute slope,
 # cooperative exponent and maximum against the wall restitution e_w at 0.1 m/s in the
 # standard 16 mm cell, with Table I's spheres (reading (b), table1_wall_decade, on which

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Fig 2 of the paper: drift speed against phi/phi_c at A = 7.5 mm, f = 5 Hz, under the three
 # readings of Table I (docs/reproduction, "Three readings"): paper_table1 (literally),
 # table1_wall_decade (the wall's damping a decade lower), standard (both a decade lower).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Fig 6 of the paper: drift speed against the shaking amplitude at f = 5 Hz for three fills,
 # under the three readings of Table I. The paper names no fills; we take one per regime (0.06
 # dilute, 0.3 cooperative, 0.8 jamming). The passage is 16 mm wide, so half of it is A = 8 mm;

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The ``sawtooth-twin`` command line: one module per subcommand.
 
 Each module registers its subcommand (``add_parser``) and imports what it runs only when it
@@ -10,10 +11,12 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..dependencies import MissingDependency
 from ..errors import SceneError, SimulationUnstable
 from . import (
     accuracy,
     commander,
+    compile,
     contacts,
     demo,
     figures,
@@ -28,7 +31,7 @@ from . import (
 )
 
 SUBCOMMANDS = (simulate, replay, picture, sweep, figures, contacts, stability, accuracy, node,
-               commander, verify, recover, demo)
+               commander, verify, recover, demo, compile)
 ROS_PROGRAMS = {"node": node.run, "commander": commander.run}
 """Subcommands whose arguments all go to ROS (``--ros-args ...``), not through argparse, which
 would take ``--ros-args`` for an option of its own."""
@@ -53,6 +56,6 @@ def main(argv: list[str] | None = None) -> int:
         args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (SceneError, SimulationUnstable) as exc:
+    except (SceneError, SimulationUnstable, MissingDependency) as exc:
         print(f"sawtooth-twin: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 2

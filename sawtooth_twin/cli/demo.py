@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """``sawtooth-twin demo`` (what ``make run`` runs): the twin and a shaker commander as two ROS 2
 processes, a recording under ``runs/``, its rerun conversion, and the drift speed it shows.
 
@@ -19,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..dependencies import require
 from ..resources import find_profile
 from .node import spawn_viewer
 
@@ -31,9 +33,10 @@ def _ros_env() -> dict[str, str]:
     return env
 
 
-def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, str, float]]]:
+def drift_series(mcap: Path, *, warn=None
+                 ) -> tuple[np.ndarray, np.ndarray, list[tuple[float, str, float]]]:
     """From a recording: drift_speed times [s] and values [m/s], and the commands received
-    (time [s], name, value)."""
+    (time [s], name, value). ``warn``: where the reader's warnings go (default stderr)."""
     # mcap and the ROS interface load only for the demo
     from ..recording.reader import Recording
     from ..ros.interface import DRIVE_TOPICS, TOPICS
@@ -41,7 +44,7 @@ def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, 
     drift = "/" + TOPICS["drift"].name
     drive = {"/" + TOPICS[name].name: name for name in DRIVE_TOPICS}
     times, values, commands = [], [], []
-    with Recording(mcap) as rec:
+    with Recording(mcap, **({} if warn is None else {"warn": warn})) as rec:
         wanted = [t for t in rec.index.topics() if t.endswith((drift, *drive))]
         for _, channel, message, msg in rec.messages(wanted):
             if channel.topic.endswith(drift):
@@ -51,6 +54,49 @@ def drift_series(mcap: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[float, 
                 name = next(n for suffix, n in drive.items() if channel.topic.endswith(suffix))
                 commands.append((message.log_time * 1e-9, name, msg.data))
     return np.array(times), np.array(values), commands
+
+
+def play_when_commanded(twin: subprocess.Popen, commander: subprocess.Popen, namespace: str,
+                        env: dict[str, str], timeout: float = 600.0) -> int | None:
+    """Play the twin (started paused) once it serves and the commander publishes on its shaker
+    topics: at real_time_factor 0 a twin that ran from its start would be seconds of simulated
+    time ahead of a commander still starting. None once it plays; the twin's exit status if it
+    ended first."""
+    # rclpy only for the demo, which talks to the twin it started
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from std_srvs.srv import SetBool
+
+    from ..ros.interface import DRIVE_TOPICS, TOPICS
+
+    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("demo", namespace=namespace or "/", context=context)
+    pause = node.create_client(SetBool, "sawtooth_twin/pause")
+    topics = [node.resolve_topic_name(TOPICS[name].name) for name in DRIVE_TOPICS]
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    try:
+        give_up = time.monotonic() + timeout
+        while not (pause.service_is_ready()
+                   and all(node.count_publishers(t) > 0 for t in topics)):
+            if twin.poll() is not None:
+                return twin.returncode
+            if commander.poll() is not None or time.monotonic() > give_up:
+                print("sawtooth-twin demo: the commander is not on the graph "
+                      f"({'exited' if commander.poll() is not None else 'timed out'}); "
+                      "playing the twin without it", file=sys.stderr)
+                break
+            executor.spin_once(timeout_sec=0.05)
+        future = pause.call_async(SetBool.Request(data=False))
+        executor.spin_until_future_complete(future, timeout_sec=60)
+        return None
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
 
 
 def rig_arguments(namespace: str) -> list[str]:
@@ -67,6 +113,7 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
     """Run the twin and a shaker commander over ROS 2 for ``duration`` [s], recording into ``out``,
     then convert the recording for rerun; the exit status. ``rerun``: also stream the run live
     to the rerun viewer at this URL; ``real_time_factor``: 0, as fast as it can."""
+    require("rerun")  # the demo ends with the rerun conversion: say so before it starts
     out.mkdir(parents=True, exist_ok=True)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     mcap = out / f"twin-{stamp}.mcap"
@@ -79,29 +126,43 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
         [py, "-m", "sawtooth_twin.ros.node", "--ros-args", *rig_arguments(namespace),
          "-p", f"scene:={scene}",
          "-p", f"duration:={duration}", "-p", f"record:={mcap}",
-         "-p", f"real_time_factor:={real_time_factor}",
+         "-p", f"real_time_factor:={real_time_factor}", "-p", "start_paused:=true",
          *(["-p", f"rerun:={rerun}"] if rerun else [])], env=env)
     commander = subprocess.Popen(
         [py, "-m", "sawtooth_twin.ros.commander", "--ros-args", *rig_arguments(namespace),
          "-p", f"profile:={profile}",
          "-p", "use_sim_time:=true"], env=env)
     try:
-        status = twin.wait()
+        status = play_when_commanded(twin, commander, namespace, env)
+        if status is None:
+            status = twin.wait()
     finally:
         commander.send_signal(signal.SIGINT)
         try:
             commander.wait(timeout=10)
         except subprocess.TimeoutExpired:
             commander.kill()
+    from ..ros.record_file import RECORDING_FAILED  # the demo's own dependencies, as it runs
+    if status == RECORDING_FAILED:
+        print(f"sawtooth-twin demo: the twin ran, but its recording stopped (its ERROR line "
+              f"says why and what is kept): sawtooth-twin recover {mcap}", file=sys.stderr)
+        return status
     if status != 0:
         print(f"sawtooth-twin demo: the twin exited with status {status}", file=sys.stderr)
         return status
 
-    from ..recording.replay import replay  # rerun loads only for the demo
+    # mcap and rerun load only for the demo
+    from ..recording.reader import RecordingError
+    from ..recording.replay import replay
     rrd = mcap.with_suffix(".rrd")
-    replay(mcap, rrd=rrd, progress=False)
-    times, drift, commands = drift_series(mcap)
-    print(f"\nrecording  {mcap}\nrerun      {rrd}   (view: rerun {rrd})")
+    try:
+        replayed = replay(mcap, rrd=rrd, progress=False)
+        # the replay has warned of any damaged part already: not twice
+        times, drift, commands = drift_series(mcap, warn=lambda line: None)
+    except RecordingError as exc:    # the reader's and the replay's (a ReplayError is one)
+        print(f"sawtooth-twin demo: {exc}", file=sys.stderr)
+        return 2
+    print(f"\nrecording  {mcap}{replayed.note}\nrerun      {rrd}   (view: rerun {rrd})")
     print(f"live       streamed to {rerun}" if rerun else f"live       {LIVE_HINT}")
     print(f"domain     ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, commands received: "
           + ", ".join(f"{name} {value:g} at {t:.3f} s" for t, name, value in commands))

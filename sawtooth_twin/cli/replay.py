@@ -1,8 +1,11 @@
+# SPDX-License-Identifier: MIT
 """``sawtooth-twin replay``: a recorded MCAP -> rerun (an .rrd file and/or a viewer)."""
 from __future__ import annotations
 
 import argparse
 import sys
+
+from ..dependencies import require
 
 
 def add_parser(sub) -> None:
@@ -10,7 +13,7 @@ def add_parser(sub) -> None:
     rep = sub.add_parser("replay", help="log a recorded MCAP to rerun (.rrd file or viewer)")
     rep.add_argument("mcap", help="MCAP file recorded by the twin node; a file cut short "
                                   "(e.g. the recorder was killed) replays its complete "
-                                  "chunks, with a warning")
+                                  "chunks, a damaged part is skipped; each with a warning")
     rep.add_argument("--rrd", help="write the rerun recording to this file "
                                    "(default without --spawn: the MCAP's name with .rrd)")
     rep.add_argument("--spawn", action="store_true", help="open a rerun viewer and stream to it")
@@ -24,6 +27,7 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Replay, print what was logged; exit status 2 for input that cannot be replayed."""
+    require("rerun")  # optional: one line when it is not installed
     from ..recording.replay import ReplayError, replay  # rerun loads only for this subcommand
 
     try:
@@ -34,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     print(f"replayed {s.frames} frames, {s.t_start:.6g} s to {s.t_end:.6g} s simulated"
           f"{f' (namespace {s.namespace})' if s.namespace else ''}"
-          f"{' (recovered: the file has no summary)' if s.recovered else ''}")
+          f"{' (recovered: the file has no summary)' if s.recovered else ''}{s.note}")
     print(f"entities  {', '.join(s.entities)}")
     if s.rrd is not None:
         print(f"written   {s.rrd}")

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Channel geometry: wall polylines, per-bin wall lookup, the inside test, capacity and placement.
 
 One source of truth: the engine's wall arrays, the node's markers, the replay and the reports all
@@ -16,7 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import SceneError
-from .kernels.walls import WallArrays
+from .kernels.layout import WallArrays
 from .neighbours import SKIN_FRACTION
 
 if TYPE_CHECKING:  # a type only: the shapes import this module to build their walls
@@ -34,7 +35,7 @@ MAX_CORRIDOR_RADII = 200_000.0
 
 @dataclass(frozen=True)
 class Walls:
-    """Wall segments and vertices (see ``kernels.walls.WallArrays`` for the layout).
+    """Wall segments and vertices (see ``kernels.layout.WallArrays`` for the layout).
 
     arrays: the kernel's view; bin_size [m] of the y bins over [0, period); x_clear [m]: no wall
     point has |x| < x_clear. seg_a, seg_e, seg_len are the segments (m, 2), (m, 2), (m,) [m].

@@ -28,13 +28,15 @@ CELL_COLOUR = "0.75"
 
 @dataclass(frozen=True)
 class Picture:
-    """What was drawn: the PNG, the frame's simulated time [s], spheres and tracers, and the
-    drift speed [m/s] recorded up to that frame (NaN before the first)."""
+    """What was drawn: the PNG, the frame's simulated time [s], spheres and tracers, the
+    drift speed [m/s] recorded up to that frame (NaN before the first), and the reader's count
+    of damaged parts skipped ('' or '; N damaged parts skipped ...')."""
     png: Path
     time: float
     spheres: int
     tracers: int
     drift: float
+    note: str = ""
 
 
 def draw_frame(mcap_path: str | Path, png: str | Path, *, at: float | None = None,
@@ -50,7 +52,11 @@ def draw_frame(mcap_path: str | Path, png: str | Path, *, at: float | None = Non
     with open_recording(mcap_path) as rec:
         meta = rec.metadata()
         ns = meta.get("namespace", "").rstrip("/")  # the root namespace is "/"
-        radius = float(meta["radius"])
+        try:
+            radius = float(meta["radius"])
+        except (KeyError, ValueError):
+            raise RecordingError(f"{rec.path}: metadata sawtooth_twin.radius = "
+                                 f"{meta.get('radius')!r}; allowed: a number [m]") from None
         topics = {key: TOPICS[key].under(ns) for key in ("cloud", "markers", "drift")}
         cloud = markers = None
         drift, t_frame = math.nan, math.nan
@@ -64,15 +70,19 @@ def draw_frame(mcap_path: str | Path, png: str | Path, *, at: float | None = Non
                 drift = float(msg.data)
             else:
                 cloud, t_frame = msg, t
+        note = rec.damage_note()
     if cloud is None:
         when = f" at or before t = {at:g} s" if at is not None else ""
         raise RecordingError(f"{mcap_path}: no {topics['cloud']} message{when}: nothing to draw")
-    arrays = ma.cloud_arrays(cloud)
-    lines = ma.marker_polylines(markers) if markers is not None else {}
+    try:
+        arrays = ma.cloud_arrays(cloud)
+        lines = ma.marker_polylines(markers) if markers is not None else {}
+    except ValueError as exc:  # a message of the right type that does not decode
+        raise RecordingError(f"{mcap_path}: the frame at t = {t_frame:g} s: {exc}") from None
     _draw(png, arrays, lines, radius=radius, dpi=dpi,
           title=_title(t_frame, len(arrays["x"]), int(arrays["tracer"].sum()), drift))
     return Picture(png=png, time=t_frame, spheres=len(arrays["x"]),
-                   tracers=int(arrays["tracer"].sum()), drift=drift)
+                   tracers=int(arrays["tracer"].sum()), drift=drift, note=note)
 
 
 def _title(t: float, spheres: int, tracers: int, drift: float) -> str:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A profile plan (Plan.profile, kernels/cycles.py, Simulator.stage_cycles) counts the cycles
 of each stage of the running kernel and changes no number: its run is the plain plan's bit for
 bit. (Named to be collected late: tests/kernel_prefetch.py compiles its plan ahead, last-needed
@@ -7,7 +8,8 @@ import dataclasses
 import numpy as np
 
 from sawtooth_twin import Scene, Simulator
-from sawtooth_twin.engine.kernels.cycles import STAGES, counter_hz
+from sawtooth_twin.engine.kernels.cycles import counter_hz
+from sawtooth_twin.engine.kernels.layout import STAGES
 from sawtooth_twin.resources import find_scene
 
 

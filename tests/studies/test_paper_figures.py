@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The paper's figures (sawtooth_twin/studies/paper/): the pooling and fitting arithmetic
 against hand computations, the join of CSV rows with their scenes, the three readings of
 Table I the figures compare, the figures and their checks of the paper's claims drawn from a
