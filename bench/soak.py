@@ -41,6 +41,7 @@ from rosgraph_msgs.msg import Clock  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
+from bench.ab import command_line  # noqa: E402
 from bench.cpu import cpu_model  # noqa: E402
 from sawtooth_twin.ros.interface import TOPICS  # noqa: E402
 
@@ -84,7 +85,7 @@ def main() -> None:
                             cwd=ROOT, capture_output=True, text=True)
     verify_wall = time.monotonic() - t0
     result = {"cpu": cpu, "date": time.strftime("%Y-%m-%d"),
-              "command": " ".join(["nice -n 19 .venv/bin/python bench/soak.py", *sys.argv[1:]]),
+              "command": command_line(),
               "simulated_s": args.seconds, "wall_s": wall, "commands_sent": commands,
               "commands_recorded": recorded,
               "recording_bytes": size, "messages": stats.message_count,
