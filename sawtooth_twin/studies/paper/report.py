@@ -23,8 +23,8 @@ from .calibration import (
     integrator_check,
     undamped,
 )
-from .fill import figure2, figure2_ghosts, figure8
 from .figures import Check
+from .fill import figure2, figure2_ghosts, figure8
 from .readings import STANDARD, run_note
 from .runs import Run, load_runs, pool
 from .shift import figure7, figure7_ghosts

@@ -12,8 +12,8 @@ import numpy as np
 from ...engine.geometry import FACES
 from ...engine.observables import GAMMA_WINDOW, SIGNED_GAMMA_BINS
 from ..markdown import table
-from ..spec import scene_data
 from ..plotting import pyplot
+from ..spec import scene_data
 from .figures import Check, errorbar, finish, mm, pct
 from .readings import STANDARD, STYLE, by_reading, label, tag
 from .runs import Point
