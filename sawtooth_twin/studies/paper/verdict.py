@@ -41,8 +41,10 @@ CAUSES: Mapping[str, str] = {
                   "amplitude in every cell and at every frequency; at the cooperative fill the "
                   "speed grows with the amplitude, levelling off only in the widest cells "
                   "(fig6_width, fig6_frequency, below)",
-    "fig7_gain": "the unshifted channel is already fast near the drift maximum, so the gain "
-                 "shrinks there (the Fig 7 table)",
+    "fig7_gain": "the gain is the ratio of two dilute speeds that depend on the contacts (the "
+                 "slower the unshifted dilute channel, the larger the gain: fig7's three "
+                 "readings), and collisions between spheres speed the unshifted channel up with "
+                 "the fill, so the gain falls there (fig2_ghosts, fig7_ghosts; README.md, Fig 7)",
     "fig7_flat": "collisions between spheres, as in Fig 2's dilute regime: with the sphere-sphere "
                  "contacts switched off the shifted channel's drift is flat across the fills "
                  "(fig7_ghosts, below)",
