@@ -259,7 +259,8 @@ def figure6_peaks(width: list[Point], frequency: list[Point], out: Path,
             f"Fig 6, the maximum against w (phi/phi_c = {_phi(width, fill):.2g})",
             f"a local maximum at A = w/2 in every cell (here within {1e3 * STEP:g} mm, the "
             "grid's step)", "local maxima at A = " + "; ".join(
-                f"{', '.join(f'{1e3 * a:g}' for a in maxima) or 'none'} mm (w = {1e3 * v:g})"
+                (f"{', '.join(f'{1e3 * a:g}' for a in maxima)} mm" if maxima else "none")
+                + f" (w = {1e3 * v:g})"
                 for v, maxima in cells), near, "fig6_width"))
     return png, lines + [""], checks
 

@@ -28,7 +28,9 @@ CAUSES: Mapping[str, str] = {
     "fig4": "a drift remains with symmetric teeth, beyond its errors (the Fig 4 table)",
     "fig5": "which contacts count as collisions, and the wall's restitution, which the paper does "
             "not give: counting only contacts shorter than 12 ms (gamma_by_contact_duration.py) or "
-            "a more elastic wall (fig5_wall) raises the shares (README.md, Fig 5)",
+            "a more elastic wall (fig5_wall) raises the shares to the paper's at the cooperative "
+            "fill; at the dilute fill they stay short of 60 %, which is not explained (README.md, "
+            "Fig 5)",
     "fig6_maximum": "the amplitude itself sets the dilute maximum, not the passage width: it "
                     "stays at A = 5 mm in 14-20 mm cells (fig6_width) and at 4, 5 and 6.4 Hz "
                     "(fig6_frequency), so neither w/2 nor a fixed A f or A f^2 (below)",
