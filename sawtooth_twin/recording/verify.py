@@ -92,8 +92,11 @@ def reproduce(path: str | Path) -> Comparison:
                 raise RecordingError(f"{rec.path}: {channel.topic} at {message.log_time} ns "
                                      f"comes after a message at {last} ns; cannot re-run it")
             last = message.log_time
-            # a message logged at t belongs to step t / dt (a command applies from there on)
-            twin.sim.run_steps(message.log_time // twin.dt_ns - twin.sim.step_count)
+            # a message logged at t belongs to step t / dt (a command applies from there on);
+            # frame by frame, as the node runs (and as it keeps the engine's logs bounded)
+            target = message.log_time // twin.dt_ns
+            while twin.sim.step_count < target:
+                twin.run_towards(target)
             if channel.topic in commands_of:
                 commands += 1
                 try:

@@ -35,6 +35,7 @@ from sawtooth_twin.ros import interface as qos
 from sawtooth_twin.ros.commander import ShakerCommander
 from sawtooth_twin.ros.node import TwinNode
 from sawtooth_twin.ros.parameters import ParameterRefused
+from sawtooth_twin.ros.twin import Twin
 from tests.support import ROOT
 
 pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
@@ -154,7 +155,7 @@ def test_poses_at_the_rate_markers_latched_and_recorded_as_published(graph):
                        for p in rec.poses]
 
 
-def test_commands_drive_the_spheres_and_a_recording_replays_exactly(graph):
+def test_commands_drive_the_spheres_and_a_recording_replays_exactly(graph, monkeypatch):
     twin, probe, spin_until, publish, _ = graph
     publish(probe.amplitude, 0.012)
     spin_until(lambda: twin.twin.sim.drive.amplitude == 0.012)
@@ -173,8 +174,20 @@ def test_commands_drive_the_spheres_and_a_recording_replays_exactly(graph):
     cloud = ma.cloud_arrays(probe.clouds[-1])
     assert np.hypot(cloud["vx"], cloud["vy"]).max() < 0.05  # at rest
     twin.close_recording()
+    kept = []   # verify runs the twin as the node does, so its engine logs stay bounded too
+    original = Twin.run_towards
+
+    def run_towards(self, step):
+        start = self.sim.step_count
+        done = original(self, step)
+        ends = np.concatenate([self.sim.pair_events[:, 3], self.sim.wall_events[:, 2]])
+        kept.append(bool(np.all(ends >= start)))   # the events of this call at most
+        return done
+
+    monkeypatch.setattr(Twin, "run_towards", run_towards)
     c = reproduce(twin.recorder.path)
     assert c.commands == 3 and c.frames > 250 and c.max_difference == 0.0
+    assert len(kept) >= c.frames and all(kept)
 
 
 @pytest.mark.parametrize("value", [math.nan, math.inf, -0.002, 1.5])
