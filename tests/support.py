@@ -85,3 +85,24 @@ def read_rrd(path: Path) -> dict[str, list[tuple[int | None, dict]]]:
             out.setdefault(chunk.entity_path, []).append(
                 (t, {n: cols[n][row] for n in names if cols[n][row] is not None}))
     return out
+
+
+def kept_values(path: Path) -> tuple[list[float], bool]:
+    """The Float64 values in the MCAP file ``path`` (mcap's own stream reader, CRCs checked),
+    and whether it ends exactly at a record boundary (the reader then stops at the end, not
+    inside a record)."""
+    from mcap.exceptions import EndOfFile  # ROS and mcap only for the tests that read files
+    from mcap.records import Message
+    from mcap.stream_reader import StreamReader
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import Float64
+
+    values = []
+    with open(path, "rb") as f:
+        try:
+            for record in StreamReader(f, validate_crcs=True).records:
+                if isinstance(record, Message):
+                    values.append(deserialize_message(record.data, Float64).data)
+        except EndOfFile:
+            return values, f.tell() == path.stat().st_size
+    return values, True

@@ -39,7 +39,7 @@ from visualization_msgs.msg import MarkerArray
 import msg_adapters as ma
 from sawtooth_twin.ros.metadata_crc import metadata_crc
 from sawtooth_twin.ros.recorder import McapRecorder, message_definition, qos_metadata, type_hash
-from tests.support import kill_writer_when
+from tests.support import kept_values, kill_writer_when
 
 pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
 
@@ -418,14 +418,7 @@ def test_full_chunks_reach_the_file_without_a_flush(tmp_path):
     rec.add_topic("/twin/drift", Float64, QoSProfile(depth=10))
     for i in range(500):
         rec.write("/twin/drift", Float64(data=float(i)), log_time_ns=i)
-    values = []
-    with open(path, "rb") as f:
-        try:
-            for record in StreamReader(f, validate_crcs=True).records:
-                if isinstance(record, Message):
-                    values.append(deserialize_message(record.data, Float64).data)
-        except EndOfFile:
-            pass
+    values, _ = kept_values(path)
     record_bytes = 1 + 8 + 2 + 4 + 8 + 8 + 12  # MCAP Message record of a 12-byte CDR Float64
     assert values == [float(i) for i in range(len(values))]
     assert 500 - len(values) <= chunk // record_bytes + 1

@@ -12,15 +12,12 @@ import shutil
 from pathlib import Path
 
 import pytest
-from mcap.exceptions import EndOfFile
-from mcap.records import Message
-from mcap.stream_reader import StreamReader
 from rclpy.qos import QoSProfile
-from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64
 
 from sawtooth_twin.cli import main
 from sawtooth_twin.ros.recorder import McapRecorder, RecordingFailed
+from tests.support import kept_values
 
 TOPIC = "/twin/drift"
 
@@ -54,20 +51,6 @@ def opener(disks: list, capacity: int, code: int = errno.ENOSPC):
         disks.append(FailingDisk(open(path, mode, buffering=0), capacity, code))
         return disks[-1]
     return open_file
-
-
-def kept_values(path: Path) -> tuple[list[float], bool]:
-    """The Float64 values in the file (mcap's own stream reader, CRCs checked), and whether it
-    ends exactly at a record boundary (the reader then stops at the end, not inside a record)."""
-    values = []
-    with open(path, "rb") as f:
-        try:
-            for record in StreamReader(f, validate_crcs=True).records:
-                if isinstance(record, Message):
-                    values.append(deserialize_message(record.data, Float64).data)
-        except EndOfFile:
-            return values, f.tell() == path.stat().st_size
-    return values, True
 
 
 def test_a_full_disk_partway_stops_the_recorder_once_and_keeps_the_complete_chunks(
