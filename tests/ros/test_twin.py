@@ -85,7 +85,9 @@ def test_command_the_engine_cannot_resolve_is_refused(standard):
 
 def test_drive_commands_move_the_spheres_as_they_should(standard):
     """A larger amplitude raises the drift (the paper's Fig. 6); zero amplitude stops the plate
-    and damped collisions bring the spheres to rest."""
+    and damped collisions bring the spheres to rest (slowly: the standard's spheres are nearly
+    elastic, e = 0.89, and their kinetic energy falls below 1e-3 of the driven one after about
+    3.5 s, 5e-4 after 5 s)."""
     drift = {}
     for amplitude in (0.004, 0.012):
         twin = make_twin(standard)
@@ -98,7 +100,7 @@ def test_drive_commands_move_the_spheres_as_they_should(standard):
     assert drift[0.012] < 2 * drift[0.004] < 0  # towards -y, and much faster
     driven = frame.kinetic_energy
     twin.command("amplitude", 0.0)
-    for _ in range(90):
+    for _ in range(150):
         frame = twin.advance_frame()
     assert frame.kinetic_energy < 1e-3 * driven
     assert np.abs(frame.velocities).max() < 0.05
