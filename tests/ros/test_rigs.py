@@ -79,9 +79,12 @@ class Lab(Node):
                                  qos.CLOCK)
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics,
                                  qos.STATUS)
+        # transient local, as rcl's /rosout publishers are (history kept for 10 s): a line
+        # logged before this reader was matched (a loaded host) still arrives
         self.create_subscription(Log, "/rosout",
                                  lambda m: self.rosout.append((m.name, m.level, m.msg)),
-                                 QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+                                 QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                                            durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.amplitude2 = self.create_publisher(Float64, "/rig2/shaker/amplitude", qos.COMMAND)
         self.pause2 = self.create_client(SetBool, "/rig2/sawtooth_twin/pause")
         self.params = {rig: AsyncParameterClient(self, f"/{rig}/sawtooth_twin") for rig in RIGS}

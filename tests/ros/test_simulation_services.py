@@ -427,6 +427,19 @@ def test_quitting_closes_the_recording_and_exits_0(context, tmp_path):
     try:
         client = client_node.create_client(SetSimulationState, "set_simulation_state")
         assert client.wait_for_service(timeout_sec=120)
+        # a request that changes nothing first, asked again until answered: a service found is
+        # not yet matched both ways (a loaded host), and a reply sent before that is lost,
+        # which must not happen to the quit, whose node is gone after its reply
+        end = time.monotonic() + 60
+        while True:
+            probe = client.call_async(SetSimulationState.Request(state=S(state=S.STATE_PAUSED)))
+            answer_by = time.monotonic() + 2.0
+            while not probe.done() and time.monotonic() < answer_by:
+                ex.spin_once(timeout_sec=0.05)
+            if probe.done():
+                break
+            assert time.monotonic() < end, "set_simulation_state never answered"
+        assert probe.result().result.result == SetSimulationState.Response.ALREADY_IN_TARGET_STATE
         future = client.call_async(SetSimulationState.Request(state=S(state=S.STATE_QUITTING)))
         end = time.monotonic() + 60
         while not future.done():
