@@ -12,7 +12,6 @@ import time
 
 import numpy as np
 import pytest
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray
 from mcap.reader import make_reader
@@ -39,14 +38,6 @@ from sawtooth_twin.ros.twin import Twin
 from tests.support import ROOT
 
 pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
-
-
-@pytest.fixture(scope="module")
-def context():
-    ctx = Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
 
 
 class Probe(Node):

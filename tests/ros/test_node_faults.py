@@ -30,14 +30,6 @@ pytestmark = pytest.mark.ros  # nodes on a real ROS 2 graph
 
 
 @pytest.fixture
-def context():
-    ctx = Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
-
-
-@pytest.fixture
 def full_disk(tmp_path) -> Path:
     """A 600 KiB tmpfs mounted for the test (root only, as in CI), unmounted after."""
     if os.geteuid() != 0:
