@@ -2,14 +2,13 @@
 # Are the figures' fast settings (verlet, dt = 2e-4 s) good enough away from the standard fill
 # that docs/accuracy checked? Five fills of Fig 2 (dilute, its edge, the maximum, jamming)
 # with the paper's gear5 at 1e-5 s; run it again with --method verlet --dt 2e-4 to compare.
-# It runs on reading (b), table1_wall_decade, the standard when it was run (gear5 at 1e-5 s is
-# about half an hour of one core); the standard's contacts differ only in the spheres' damping.
+# On the standard scene (reading (c)); gear5 at 1e-5 s is about half an hour of one core.
 #   sawtooth-twin sweep integrator_check --out docs/reproduction/integrator_check_gear5.csv
 #   sawtooth-twin sweep integrator_check --method verlet --dt 2e-4 \
 #       --out docs/reproduction/integrator_check_verlet.csv
 name: integrator_check
 description: Fig 2 fills with the paper's integrator, for the fast setting's error
-scene: table1_wall_decade
+scene: standard
 set:
   particles.fill: null
   particles.initial_speed: 0.1

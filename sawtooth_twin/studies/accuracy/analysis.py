@@ -36,12 +36,11 @@ from .cases import (
 )
 
 # The cheapest integrator and dt that keep the standard scene's drift speed within 2 % of the
-# reference (as far as the study can resolve it): docs/accuracy/accuracy.md, "Conclusion"
-# (sawtooth-twin accuracy, 2026-12-15, on the standard before issue 27, reading (b),
-# table1_wall_decade: gear5 at its check limit; verlet is out because its 2.5e-5 s setting
-# differed resolvably, -4.0 +- 2.0 %, and the rule asks every finer dt to hold). Used by
-# `sawtooth-twin sweep --fast`.
-FAST_INTEGRATOR = {"method": "gear5", "dt": 6.35e-5}
+# reference (as far as the study can resolve it) and its single collisions' restitution within
+# 2 %: docs/accuracy/accuracy.md, "Conclusion" (sawtooth-twin accuracy on the standard of
+# issue 27, reading (c)). verlet at 9.71e-4 s keeps the drift too, but bends a sphere-wall
+# bounce by 10 %. The figure sweeps use the same setting. Used by `sawtooth-twin sweep --fast`.
+FAST_INTEGRATOR = {"method": "verlet", "dt": 2e-4}
 
 
 
@@ -317,6 +316,7 @@ class Conclusion:
     resolution: float          # median over settings of RESOLVED_SIGMAS x error_stderr
     tolerance: float
     passing: tuple             # (method, dt) of every accepted setting
+    collisions_checked: bool   # study a ran, and the restitution criterion was applied
     trend: dict                # its method -> (bias at its dt, stderr) of a linear fit
 
 
@@ -331,18 +331,42 @@ def accepted(row: Row, tolerance: float = TOLERANCE) -> bool:
                 * row.error_stderr)
 
 
+# A study-a dt stands for a study-c dt up to this factor below it (the two grids differ).
+GRID_SLACK = 0.95
+
+
+def collision_error(rows: Sequence[Row], method: str, dt: float) -> float:
+    """The largest single-collision restitution error (study a, relative) of ``method`` at
+    every study-a dt up to the first one at or above GRID_SLACK x ``dt``: the worst the
+    contact law is bent at this setting. nan when study a did not reach that far."""
+    a = sorted((r for r in rows if r.study == "a" and r.quantity == "restitution"
+                and r.method == method), key=lambda r: r.dt)
+    worst = 0.0
+    for r in a:
+        worst = max(worst, r.error) if math.isfinite(r.error) else math.inf
+        if r.dt >= GRID_SLACK * dt:
+            return worst
+    return math.nan
+
+
 def conclude(rows: Sequence[Row], *, tolerance: float = TOLERANCE,
              baseline: tuple = ("gear5", 1e-5)) -> Conclusion | None:
     """The cheapest (smallest wall time per simulated second) checked setting of study c whose
-    drift passes :func:`accepted` at its dt and at every finer checked dt of its integrator.
-    None without a study c."""
+    drift passes :func:`accepted` at its dt and at every finer checked dt of its integrator,
+    and, when study a ran, whose single collisions keep their restitution within
+    ``tolerance`` (:func:`collision_error`): the contacts' constants are set from the
+    restitution they give, so a step that changes it changes the model, whether or not the
+    drift resolves it. None without a study c."""
     drift = [r for r in rows if r.study == "c" and r.quantity == "drift_speed"]
     if not drift:
         return None
+    with_a = any(r.study == "a" and r.quantity == "restitution" for r in rows)
     passing = []
     for m in sorted({r.method for r in drift}):
         for r in sorted((r for r in drift if r.method == m and r.checked), key=lambda r: r.dt):
             if not accepted(r, tolerance):
+                break
+            if with_a and not collision_error(rows, m, r.dt) <= tolerance:
                 break
             passing.append(r)
     base = next((r for r in drift if (r.method, r.dt) == baseline), None)
@@ -359,6 +383,7 @@ def conclude(rows: Sequence[Row], *, tolerance: float = TOLERANCE,
                       speedup=base_wall / best.wall_time,
                       resolution=float(np.median(sig)) if sig else math.nan,
                       tolerance=tolerance, passing=tuple((r.method, r.dt) for r in passing),
+                      collisions_checked=with_a,
                       trend={best.method: linear_trend(drift, best.method, best.dt)})
 
 

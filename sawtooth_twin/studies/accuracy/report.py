@@ -18,7 +18,8 @@ import numba
 from ...engine.integrators import METHODS
 from ..markdown import table
 from ..store import csv_cell
-from .analysis import Conclusion, Row, conclude, run_spread, seed_correlation
+from .analysis import (Conclusion, Row, accepted, collision_error, conclude, run_spread,
+                       seed_correlation)
 from .cases import (
     COLLISION_SPEEDS,
     DRIFT,
@@ -211,8 +212,14 @@ def _conclusion_md(c: Conclusion, rows: Sequence[Row], drift: DriftSetup) -> lis
         f"Rule: a difference counts as an error only when it is larger than "
         f"{100 * c.tolerance:g} % *and* resolved (beyond {RESOLVED_SIGMAS:g} standard errors), "
         "at the setting and at every finer dt of the same integrator; only settings the "
-        "up-front check accepts are candidates (a sweep refuses the others). Accepted: "
-        + ", ".join(f"{m} {fmt_dt(dt)}" for m, dt in c.passing) + ".",
+        "up-front check accepts are candidates (a sweep refuses the others)"
+        + (f"; and a setting's single collisions (study a, at every dt up to the first at or "
+           f"above it) must keep their restitution within {100 * c.tolerance:g} %: the "
+           "contacts' constants are set from the restitution they give, so a step that bends "
+           "it changes the model whether or not the drift resolves the change"
+           if c.collisions_checked else
+           "; study a did not run, so the single collisions were not checked")
+        + ". Accepted: " + ", ".join(f"{m} {fmt_dt(dt)}" for m, dt in c.passing) + ".",
         "",
         f"**What the budget resolves.** With {drift.seeds} seeds x "
         f"{drift.duration - drift.warmup:g} s per setting, "
@@ -257,7 +264,18 @@ def _limits_md(c: Conclusion, rows: Sequence[Row]) -> list[str]:
         top = max(a, key=lambda r: r.dt)
         out.append(f"- Single collisions with {c.method} at its largest dt there "
                    f"({fmt_dt(top.dt)} s): restitution off by {100 * top.error:.2g} % "
-                   f"({top.note.split(': ')[-1]}); the drift does not resolve it.")
+                   f"({top.note.split(': ')[-1]}).")
+    for r in rows:
+        if (r.study == "c" and r.quantity == "drift_speed" and r.checked and accepted(r)
+                and (r.method, r.dt) not in c.passing and c.collisions_checked):
+            e = collision_error(rows, r.method, r.dt)
+            if not e <= c.tolerance:
+                out.append(f"- {r.method} at {fmt_dt(r.dt)} s keeps the drift "
+                           f"({_pct(r.error)} +- {100 * r.error_stderr:.1f} %) but not its "
+                           "collisions: restitution off by "
+                           + (f"{100 * e:.2g} %" if math.isfinite(e) else
+                              "an unmeasured amount (study a did not reach this dt)")
+                           + "; not a candidate.")
     out.append("")
     return out
 
