@@ -2,13 +2,12 @@
 # The dilute regime against the wall restitution, finely: 1, 3 and 8 spheres (phi/phi_c =
 # 0.005, 0.014, 0.038) in the standard 16 mm cell for e_w from 0.3 to 0.85 at 0.1 m/s. At some
 # e_w a lone sphere locks into a wall orbit that does not drift (as under Table I's literal
-# wall); docs/reproduction shows where. Run on reading (b), table1_wall_decade (Table I's
-# spheres): the lone sphere has no sphere to collide with, so the standard's spheres would
-# not change it.
+# wall); docs/reproduction shows where. On the standard scene (its spheres: e = 0.89); the
+# run of issue 27 before it was on reading (b), table1_wall_decade (Table I's spheres).
 #   sawtooth-twin sweep calibrate_dilute --out docs/reproduction/calibrate_dilute.csv
 name: calibrate_dilute
 description: dilute drift against the wall restitution (16 mm cell)
-scene: table1_wall_decade
+scene: standard
 set:
   particles.fill: null
   particles.initial_speed: 0.1

@@ -2,11 +2,12 @@
 # Where Fig 6's maxima lie: the drift against amplitude on a finer amplitude grid than fig6's,
 # at the dilute fill and three jamming fills, with runs twice as long as fig6's cap (the
 # paper: a local maximum near A = w/2 = 8 mm at every fill). Read with fig6 in
-# docs/reproduction. Run on reading (b), table1_wall_decade; for the standard, fig6_width.
+# docs/reproduction. On the standard scene; the run of issue 27 before it was on reading (b),
+# table1_wall_decade.
 #   sawtooth-twin sweep fig6_fine --out docs/reproduction/fig6_fine.csv
 name: fig6_fine
 description: drift speed against amplitude, finer grid, dilute and jamming fills, f = 5 Hz
-scene: table1_wall_decade
+scene: standard
 set:
   particles.initial_speed: 0.1
   integrator.method: verlet

@@ -194,12 +194,37 @@ def test_conclusion_is_the_cheapest_accepted_checked_setting():
     assert analysis.conclude([]) is None
 
 
+def _a(method, dt, error):
+    return analysis.Row(study="a", quantity="restitution", method=method, dt=dt, runs=6,
+                        value=0.7 * (1 + error), reference=0.7, error=error, wall_time=1e-3,
+                        note="largest of 6 collisions: sphere-wall at 0.5 m/s")
+
+
+def test_a_setting_must_also_keep_its_collisions():
+    """With study a, a setting whose single collisions miss their restitution by more than the
+    tolerance (at any study-a dt up to the first at or above it) is no candidate, and nor is
+    one beyond study a's reach; without study a the drift alone decides."""
+    fine = [_a("gear5", 1e-5, 1e-4), _a("gear5", 3e-5, 1e-3), _a("verlet", 1e-5, 1e-4),
+            _a("verlet", 9.7e-5, 0.005)]   # 9.7e-5 >= 0.95 x 1e-4: it stands for verlet 1e-4
+    c = analysis.conclude(HAND_MADE + fine)
+    assert (c.method, c.dt) == ("verlet", 1e-4) and c.collisions_checked
+    bent = fine[:-1] + [_a("verlet", 9.7e-5, 0.05)]
+    c = analysis.conclude(HAND_MADE + bent)
+    assert (c.method, c.dt) == ("verlet", 1e-5)  # the cheaper verlet 1e-4 bends a bounce by 5 %
+    assert ("verlet", 1e-4) not in c.passing and ("gear5", 1e-5) in c.passing
+    short = fine[:-1] + [_a("verlet", 5e-5, 0.001)]  # study a stops short of 1e-4
+    assert ("verlet", 1e-4) not in analysis.conclude(HAND_MADE + short).passing
+    assert analysis.collision_error(short, "verlet", 1e-4) != analysis.collision_error(
+        short, "verlet", 1e-4)  # nan: not measured
+    assert not analysis.conclude(HAND_MADE).collisions_checked
+
+
 def test_report_files_read_back(tmp_path):
     rows = HAND_MADE + [
         analysis.Row(study="a", quantity=q, method=m, dt=dt, value=np.float64(0.7),
                 reference=0.7001, error=np.float64(dt * 10), wall_time=1e-3 / dt * 1e-6,
                 steps=np.int64(100), note="largest of 6 collisions: x")
-        for m in METHODS for dt in (1e-6, 1e-5) for q in ("restitution", "duration")] + [
+        for m in METHODS for dt in (1e-6, 1e-5, 1e-4) for q in ("restitution", "duration")] + [
         analysis.Row(study="b", quantity="reference_check", method="gear5", dt=2e-7, error=2e-8),
         *[analysis.Row(study="b", quantity="position", method=m, dt=dt, error=dt * 0.1,
                   reference_stderr=2e-8, resolved=True, wall_time=1e-8 / dt)

@@ -18,7 +18,7 @@ from sawtooth_twin.cli import main
 from sawtooth_twin.engine.contact_reference import hertz_collision
 from sawtooth_twin.engine.limits import check_scene
 from sawtooth_twin.studies.paper.amplitude import grows, local_maxima, peak
-from sawtooth_twin.studies.paper.calibration import _wall_e, dilute_calibration
+from sawtooth_twin.studies.paper.calibration import WALL_SERIES, dilute_calibration, wall_series
 from sawtooth_twin.studies.paper.figures import errorbar, mm, neighbour_exponents
 from sawtooth_twin.studies.paper.fill import figure2, figure8
 from sawtooth_twin.studies.paper.fits import power_law
@@ -209,6 +209,11 @@ def test_figure_5_on_the_signed_scale_with_the_faces(small_sweep, points, tmp_pa
                 and r[SCENE_AXIS] == "standard"]
         total = sum(r["wall_collisions"] for r in mine)
         assert sum(f.count for f in p.faces.values()) == total == p.gamma_counts.sum()
+        # faces only = all contacts minus the tips' (the faces partition the contacts)
+        own = [(r["wall_collisions"] * r["gamma_over_90"] - r["wall_collisions_tip"]
+                * np.nan_to_num(r["gamma_over_90_tip"]))
+               / (r["wall_collisions"] - r["wall_collisions_tip"]) for r in mine]
+        assert p.faces_over_90 == pytest.approx(np.mean(own), abs=1e-12)
     fives = [replace(p, values={**p.values, "particles.fill": p.spheres / 42}) for p in points]
     png, lines, checks = figure5(fives, tmp_path, "note")
     assert png.stat().st_size > 10_000
@@ -309,8 +314,10 @@ def test_calibration_candidates_select_runs_of_committed_specs():
         spec = load_spec(ROOT / "config" / "sweeps" / f"{stem}.yaml")
         values = [dict(t.values) for t in spec.tasks()]
         assert any(all(v.get(k) == x for k, x in select.items()) for v in values), name
-    walls = [_wall_e(name) for name in CALIBRATION]
-    assert [e for e in walls if e is not None] == [0.09, 0.3, 0.5, 0.65, 0.8]
+    walls = [wall_series(name) for name in CALIBRATION]
+    assert [e for w, e in filter(None, walls) if w == WALL_SERIES[0]] == [0.09, 0.3, 0.5, 0.65, 0.8]
+    assert [e for w, e in filter(None, walls) if w == WALL_SERIES[1]] == [0.3, 0.5, 0.65, 0.8]
+    assert wall_series("20 mm cell (h = 23.7 mm), e_w = 0.65") is None
 
 
 def test_dilute_calibration_counts_the_stuck_seeds(points, tmp_path):

@@ -27,7 +27,8 @@ per core) or, with ``workers=0``, in this process.
 
 :func:`conclude` picks the cheapest checked setting whose drift is within the tolerance of the
 reference, a difference counting as an error only when it is larger than the tolerance *and*
-resolved (more than 2 standard errors) at that dt and at every finer dt of the integrator;
+resolved (more than 2 standard errors) at that dt and at every finer dt of the integrator, and
+whose single collisions (study a) keep their restitution within the tolerance;
 :data:`FAST_INTEGRATOR` is that setting (``sawtooth-twin sweep --fast``).
 
 The modules, along the study's seams: ``cases.py`` (what is run: the setups, the collision

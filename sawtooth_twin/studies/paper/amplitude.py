@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """Fig 6, the drift against the shaking amplitude: under the three readings of Table I
-(``fig6``), on a finer grid with longer runs (``fig6_fine``, reading (b)), and where its
+(``fig6``), on a finer grid with longer runs (``fig6_fine``), and where its
 maximum lies against the passage width (``fig6_width``) and the drive frequency
 (``fig6_frequency``, with fig6_width's 16 mm cell as its 5 Hz row)."""
 from __future__ import annotations
@@ -129,14 +129,14 @@ def figure6(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
 
 
 def figure6_fine(points: list[Point], out: Path, note: str) -> tuple[Path, list[str], list]:
-    """Fig 6 on a finer amplitude grid with longer runs (spec fig6_fine, reading (b)): one line
+    """Fig 6 on a finer amplitude grid with longer runs (spec fig6_fine, the standard): one line
     per fill, half the passage width marked."""
     fills = sorted({p.values[FILL] for p in points})
     half = 0.5e3 * points[0].passage_width
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
-    lines = ["## Fig 6, finer amplitude grid and longer runs (f = 5 Hz; reading (b), "
-             "table1_wall_decade)", "", f"{note}.", "",
+    lines = ["## Fig 6, finer amplitude grid and longer runs (f = 5 Hz; the standard)", "",
+             f"{note}.", "",
              *table(("phi/phi_c", "A [mm]", "-<v_y> [mm/s]", "± se", "runs done 4 laps"), ())]
     for fill in fills:
         series = _series(points, FILL, fill)
@@ -149,7 +149,7 @@ def figure6_fine(points: list[Point], out: Path, note: str) -> tuple[Path, list[
                label=f"paper: a local maximum near w/2 = {half:g} mm")
     ax.axhline(0, color="k", lw=0.6)
     ax.set(xlabel="amplitude A [mm]", ylabel="-<v_y> [mm/s]",
-           title="Fig 6, finer grid, reading (b) (5 Hz)")
+           title="Fig 6, finer grid, the standard (5 Hz)")
     return finish(fig, (ax,), note, out / "fig6_fine.png"), lines + [""], []
 
 

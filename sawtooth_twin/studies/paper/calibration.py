@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: MIT
 """The figures that calibrate and check the twin rather than reproduce the paper: the dilute
 drift without damping, Table I read literally in two cells, the dilute drift against the wall
-restitution, Fig 2 for each calibration candidate (the wall calibration ran on reading (b),
-table1_wall_decade), and the figures' integrator against the paper's."""
+restitution (the standard), Fig 2 for each calibration candidate (the wall calibration ran
+on reading (b), table1_wall_decade), and the figures' integrator against the paper's (the
+standard)."""
 from __future__ import annotations
 
 import math
@@ -120,36 +121,45 @@ def dilute_calibration(points: list[Point], out: Path, note: str
 def figure2_calibration(series: Mapping[str, list[Point]], out: Path,
                         note: str) -> tuple[Path, list[str], list]:
     """Fig 2 for each calibration candidate (CALIBRATION: name -> points), and Fig 2's three
-    numbers against the wall restitution e_w: what the calibration rests on."""
+    numbers against the wall restitution e_w, for Table I's spheres (what the calibration of
+    reading (b) rests on) and for the standard's."""
     regimes = {name: Regimes.of(points) for name, points in series.items()}
-    walls = sorted((_wall_e(name), name) for name in series if _wall_e(name) is not None)
+    walls: dict[str, list[tuple[float, str]]] = {}
+    for name in series:
+        if (w := wall_series(name)) is not None:
+            walls.setdefault(w[0], []).append((w[1], name))
     plt = pyplot()
-    fig, axes = plt.subplots(1, 4, figsize=(18, 4.4))
+    fig, axes = plt.subplots(1, 5, figsize=(22, 4.4))
+    panel = {WALL_SERIES[0]: axes[0], WALL_SERIES[1]: axes[1]}
     for name, points in series.items():
-        ax = axes[0] if _wall_e(name) is not None else axes[1]
+        w = wall_series(name)
+        ax = panel[w[0]] if w is not None else axes[2]
         pos = sorted((p for p in points if p.drift > 0), key=lambda p: p.phi)
         errorbar(ax, pos, lambda p: p.phi, lambda p: p.drift, lambda p: p.drift_se,
                  label=name, fmt="o-", ms=3)
-    for ax, title in zip(axes[:2], ("the wall restitution e_w (16 mm cell, Table I's spheres)",
+    for ax, title in zip(axes[:3], (f"e_w (16 mm cell, {WALL_SERIES[0]})",
+                                    f"e_w (16 mm cell, {WALL_SERIES[1]})",
                                     "the cell and the spheres, at e_w = 0.65")):
         ax.set(xscale="log", yscale="log", xlabel="phi / phi_c", ylabel="-<v_y> [mm/s]",
                title=f"Fig 2 against {title}")
         mark_regimes(ax)
-    es = [e for e, _ in walls]
-    r = [regimes[name] for _, name in walls]
-    axes[2].errorbar(es, [x.dilute_slope for x in r], [x.dilute_slope_se for x in r], fmt="o-",
-                     capsize=2, label="dilute slope (paper: flat)")
-    axes[2].errorbar(es, [x.exponent for x in r], [x.exponent_se for x in r], fmt="s-",
-                     capsize=2, label="cooperative exponent")
+    for k, (which, pts) in enumerate((w, sorted(walls[w])) for w in WALL_SERIES if w in walls):
+        es = [e for e, _ in pts]
+        r = [regimes[name] for _, name in pts]
+        ls = "-" if k == 0 else "--"
+        axes[3].errorbar(es, [x.dilute_slope for x in r], [x.dilute_slope_se for x in r],
+                         fmt="o" + ls, capsize=2, color="C0", label=f"dilute slope, {which}")
+        axes[3].errorbar(es, [x.exponent for x in r], [x.exponent_se for x in r], fmt="s" + ls,
+                         capsize=2, color="C1", label=f"cooperative exponent, {which}")
+        axes[4].plot(es, [x.max_phi for x in r], "o" + ls, color="C0", label=which)
     b, db = PAPER_EXPONENT
-    axes[2].axhspan(b - db, b + db, color="tab:orange", alpha=0.3,
+    axes[3].axhspan(b - db, b + db, color="tab:orange", alpha=0.3,
                     label=f"paper: cooperative exponent {b:g} ± {db:g}")
-    axes[2].axhspan(-db, db, color="grey", alpha=0.25, label=f"paper: dilute plateau (0 ± {db:g})")
-    axes[2].set(xlabel="wall restitution e_w at 0.1 m/s", ylabel="exponent",
+    axes[3].axhspan(-db, db, color="grey", alpha=0.25, label=f"paper: dilute plateau (0 ± {db:g})")
+    axes[3].set(xlabel="wall restitution e_w at 0.1 m/s", ylabel="exponent",
                 title="Fig 2's exponents against e_w")
-    axes[3].plot(es, [x.max_phi for x in r], "o-", label="twin")
-    axes[3].axhspan(0.5, 0.7, color="tab:orange", alpha=0.3, label="paper: near 0.6")
-    axes[3].set(xlabel="wall restitution e_w at 0.1 m/s", ylabel="phi / phi_c of the maximum",
+    axes[4].axhspan(0.5, 0.7, color="tab:orange", alpha=0.3, label="paper: near 0.6")
+    axes[4].set(xlabel="wall restitution e_w at 0.1 m/s", ylabel="phi / phi_c of the maximum",
                 title="Fig 2's maximum against e_w", ylim=(0, 1.05))
     png = finish(fig, axes, note, out / "fig2_calibration.png")
     lines = ["## Calibration: Fig 2 for each candidate reading of Table I", "",
@@ -172,17 +182,26 @@ def figure2_calibration(series: Mapping[str, list[Point]], out: Path,
     return png, lines + [""], []
 
 
-def _wall_e(label: str) -> float | None:
-    """The wall restitution of a CALIBRATION label of the e_w series ('e_w = 0.5, ...')."""
-    head = label.split(",")[0]
-    return float(head.split("=")[1]) if head.startswith("e_w =") else None
+# The two wall series of the calibration figure, by the spheres they have
+WALL_SERIES = ("Table I's spheres", "the standard's spheres")
+
+
+def wall_series(label: str) -> tuple[str, float] | None:
+    """(series, wall restitution) of a CALIBRATION label of an e_w series: 'e_w = 0.5, ...'
+    (Table I's spheres) or "the standard's spheres, e_w = 0.5..." ; None for the others."""
+    parts = [p.strip() for p in label.split(",")]
+    if parts[0].startswith("e_w ="):
+        return WALL_SERIES[0], float(parts[0].split("=")[1])
+    if parts[0] == WALL_SERIES[1] and len(parts) > 1 and parts[1].startswith("e_w ="):
+        return WALL_SERIES[1], float(parts[1].split("=")[1].split(":")[0])
+    return None
 
 
 def integrator_check(gear5: list[Point], verlet: list[Point]) -> list[str]:
     """The figures' fast integrator against the paper's, fill by fill (no plot)."""
     lines = ["## The figures' integrator (verlet, 2e-4 s) against the paper's (gear5, 1e-5 s)",
-             "", "On integrator_check's scene, reading (b) (the standard when it was run); five "
-             "fills of Fig 2, 150 s each, four seeds.", "",
+             "", "On the standard scene; five fills of Fig 2, 150 s each (the first 10 s left "
+             "out), four seeds.", "",
              *table(("spheres", "-<v_y> gear5 [mm/s]", "verlet", "difference / se",
                      "collision duration gear5 [ms]", "verlet"), ())]
     by = {p.values["particles.count"]: p for p in verlet}

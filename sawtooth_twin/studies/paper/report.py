@@ -51,7 +51,8 @@ PLOTS: Mapping[str, tuple[str, Sequence[str], Callable]] = {
 PEAKS = (("fig6_width", ("channel.passage_width", "particles.fill", "drive.amplitude")),
          ("fig6_frequency", ("drive.frequency", "particles.fill", "drive.amplitude")))
 # Fig 2 of each calibration candidate: label -> (CSV stem, {swept key: value} selecting its runs).
-# Labels starting "e_w = " form the wall series (16 mm cell, Table I's spheres).
+# Labels starting "e_w = " form the wall series of Table I's spheres, labels starting "the
+# standard's spheres, e_w = " that of the standard's (both in the 16 mm cell; calibration.py).
 CALIBRATION: Mapping[str, tuple[str, Mapping[str, Any]]] = {
     "e_w = 0.09, Table I literally (a)": ("fig2", {SCENE_AXIS: "paper_table1"}),
     "e_w = 0.3": ("calibrate_restitution", {"contacts.wall.restitution": 0.3}),
@@ -62,8 +63,11 @@ CALIBRATION: Mapping[str, tuple[str, Mapping[str, Any]]] = {
                                              {"channel.passage_width": 0.020}),
     "spheres e = 0.9 at 0.1 m/s, e_w = 0.65": ("calibrate_others",
                                                {"channel.passage_width": 0.016}),
-    "spheres gamma_n = 500 1/s (e = 0.89), e_w = 0.65: the standard (c)":
+    "the standard's spheres, e_w = 0.3": ("fig2_wall", {"contacts.wall.restitution": 0.3}),
+    "the standard's spheres, e_w = 0.5": ("fig2_wall", {"contacts.wall.restitution": 0.5}),
+    "the standard's spheres, e_w = 0.65: the standard (c), gamma_n = 500 1/s (e = 0.89)":
         ("fig2", {SCENE_AXIS: "standard"}),
+    "the standard's spheres, e_w = 0.8": ("fig2_wall", {"contacts.wall.restitution": 0.8}),
     "20 mm cell, Table I literally (the standard before the wall's calibration)":
         ("fig2_w20_table1", {}),
 }
@@ -110,10 +114,13 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
                                 f"no run of the standard in {stem}.csv yet", False, "not_run"))
     if (only is None or "fig5_wall" in only) and all(
             (data / f"{s}.csv").exists() for s in ("fig5_wall", "fig5")):
+        ghosts = pool(_cached(cache, "fig5_ghosts", data)[0], ("particles.fill",)) \
+            if (data / "fig5_ghosts.csv").exists() else None
         drawn(*figure5_wall(pool(_cached(cache, "fig5_wall", data)[0],
                                  ("contacts.wall.restitution", "particles.fill")),
                             pool(_cached(cache, "fig5", data)[0], PLOTS["fig5"][1]), out,
-                            _note("fig5_wall", cache, data)), ("fig5_wall",))
+                            _note("fig5_wall", cache, data), ghosts),
+              ("fig5_wall", "fig5_ghosts") if ghosts else ("fig5_wall",))
     if (only is None or "fig7_ghosts" in only) and all(
             (data / f"{s}.csv").exists() for s in ("fig7_ghosts", "fig7")):
         drawn(*figure7_ghosts(pool(_cached(cache, "fig7_ghosts", data)[0], ("particles.count",)),
@@ -134,15 +141,15 @@ def make_figures(data: str | Path, out: str | Path | None = None, *,
             drawn(*figure6_peaks(pool(_cached(cache, w, data)[0], wk),
                                  pool(_cached(cache, f, data)[0], fk) if f in stems else [],
                                  out, _note(w, cache, data)), stems)
-    if (only is None or "fig2_calibration" in only) and all(
-            (data / f"{stem}.csv").exists() for stem, _ in CALIBRATION.values()):
+    ran = {label: c for label, c in CALIBRATION.items() if (data / f"{c[0]}.csv").exists()}
+    if (only is None or "fig2_calibration" in only) and ran:
         series = {label: pool([r for r in _cached(cache, stem, data)[0]
                                if all(r.values[k] == v for k, v in select.items())],
                               ("particles.count",))
-                  for label, (stem, select) in CALIBRATION.items()}
+                  for label, (stem, select) in ran.items()}
         series = {label: points for label, points in series.items() if points}  # not yet run
         note = "; ".join(dict.fromkeys(f"{stem}: {_note(stem, cache, data)}"
-                                       for stem, _ in CALIBRATION.values()))
+                                       for stem, _ in ran.values()))
         png, part, _ = figure2_calibration(series, out, note)
         pngs.append(png)
         lines += part + [f"- plot: [{png.name}]({png.name})", ""]

@@ -61,7 +61,10 @@ class Point:
     of the point lacks the per-face columns (a CSV from before they existed); seed_drifts:
     each seed's -<v_y> [m/s]; kinetic_energy, kinetic_energy_se [J] per sphere;
     gamma_in_window [-] (the signed angle in GAMMA_WINDOW) and its se; signed_counts: summed
-    histogram over SIGNED_GAMMA_BINS (None when a run lacks it; so are the others nan)."""
+    histogram over SIGNED_GAMMA_BINS (None when a run lacks it; so are the others nan);
+    faces_over_90, faces_over_90_se [-]: the share above 90 deg of the contacts that ended on
+    a face of a tooth (long, short, corner, flat), the tips' left out, mean over seeds (nan
+    without the per-face columns)."""
     values: dict
     phi: float
     spheres: int
@@ -85,6 +88,8 @@ class Point:
     gamma_in_window: float = math.nan
     gamma_in_window_se: float = math.nan
     signed_counts: np.ndarray | None = field(default=None, repr=False)
+    faces_over_90: float = math.nan
+    faces_over_90_se: float = math.nan
 
 
 def load_runs(spec_name: str, csv_path: str | Path) -> tuple[list[Run], int]:
@@ -141,6 +146,7 @@ def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
         window, window_se = _pooled([r.number("gamma_in_window") for r in group], none)
         signed = None if any(not r.row.get("signed_gamma_histogram") for r in group) else \
             np.sum([json.loads(r.row["signed_gamma_histogram"]) for r in group], axis=0)
+        faces, faces_se = _pooled([_share_leaving_out(r, ("tip",)) for r in group], none)
         points.append(Point(
             values=dict(zip(keys, key)), phi=float(np.mean([r.phi for r in group])),
             spheres=int(group[0].row["spheres"]), seeds=len(group),
@@ -156,8 +162,20 @@ def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
             pair_rate=float(2 * np.nansum([r.number("contact_count") for r in group])
                             / sum(int(r.row["spheres"]) * r.observed for r in group)),
             kinetic_energy=ke, kinetic_energy_se=ke_se, gamma_in_window=window,
-            gamma_in_window_se=window_se, signed_counts=signed))
+            gamma_in_window_se=window_se, signed_counts=signed, faces_over_90=faces,
+            faces_over_90_se=faces_se))
     return points
+
+
+def _share_leaving_out(run: Run, left_out: Sequence[str]) -> float:
+    """One run's share above 90 deg of the side-wall contacts that did not end on a face in
+    ``left_out`` (nan without the per-face columns)."""
+    if any(run.row.get(f"wall_collisions_{f}", "") in ("", None) for f in FACES):
+        return math.nan
+    kept = [(int(run.row[f"wall_collisions_{f}"]), run.number(f"gamma_over_90_{f}"))
+            for f in FACES if f not in left_out]
+    n = sum(c for c, _ in kept)
+    return sum(c * g for c, g in kept if c) / n if n else math.nan
 
 
 def _face_shares(group: Sequence[Run], total: int) -> dict | None:

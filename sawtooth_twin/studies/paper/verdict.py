@@ -26,11 +26,13 @@ CAUSES: Mapping[str, str] = {
                       "(kinetic_energy_frames.py, README.md); the paper names neither its fills "
                       "nor its frame",
     "fig4": "a drift remains with symmetric teeth, beyond its errors (the Fig 4 table)",
-    "fig5": "which contacts count as collisions, and the wall's restitution, which the paper does "
-            "not give: counting only contacts shorter than 12 ms (gamma_by_contact_duration.py) or "
-            "a more elastic wall (fig5_wall) raises the shares to the paper's at the cooperative "
-            "fill; at the dilute fill they stay short of 60 %, which is not explained (README.md, "
-            "Fig 5)",
+    "fig5": "the tooth tips: 6-11 % of the side-wall contacts touch a tooth's tip, and only "
+            "19-40 % of those leave along the drift; the contacts with the teeth's faces alone "
+            "give the paper's shares at all three fills (the faces-only numbers here; the "
+            "caption's 90-198 deg is the range a sphere leaving a long face can take). The "
+            "paper does not say whether a tip touch counted as a side-wall collision. Not the "
+            "spheres' collisions: without them the dilute share stays (fig5_ghosts). The wall's "
+            "restitution moves the shares too (fig5_wall; README.md, Fig 5)",
     "fig6_maximum": "the amplitude itself sets the dilute maximum, not the passage width: it "
                     "stays at A = 5 mm in 14-20 mm cells (fig6_width) and at 4, 5 and 6.4 Hz "
                     "(fig6_frequency), so neither w/2 nor a fixed A f or A f^2 (below)",

@@ -112,6 +112,14 @@ def figure5(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
                      yerr=100 * np.nan_to_num(y[:, 1]), capsize=2, hatch=hatch,
                      color=STYLE.get(s, {}).get("color"), alpha=0.8 if j == 0 else 0.45,
                      label=f"{tag(s)} {what}")
+    for k, (s, ps) in enumerate(readings.items()):
+        xs = np.arange(len(ps))
+        faces = np.array([(p.faces_over_90, p.faces_over_90_se) for p in ps])
+        if np.isfinite(faces[:, 0]).any():
+            bars.errorbar(xs + (2 * k - len(readings) + 0.5) * width, 100 * faces[:, 0],
+                          100 * np.nan_to_num(faces[:, 1]), fmt="D", ms=4, color="black",
+                          capsize=2, label="v_y < 0, the teeth's faces only (tips left out)"
+                          if k == 0 else "_nolegend_")
     for i, p in enumerate(readings[next(iter(readings))]):
         bars.hlines(100 * _paper(p.phi)[0], i - 0.45, i + 0.45, color="tab:orange", lw=2.5,
                     label="paper" if i == 0 else "_nolegend_")
@@ -125,10 +133,12 @@ def figure5(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
              "caption's window (leaving a long face along the drift); on the folded scale "
              "gamma > 90 deg is v_y < 0.", "",
              *table(("phi/phi_c", "reading", "wall collisions", "v_y < 0 (gamma > 90 deg)",
-                     f"in {lo:g}-{hi:g} deg", "paper (> 90 deg)"),
+                     f"in {lo:g}-{hi:g} deg", "v_y < 0, faces only (tips left out)",
+                     "paper (> 90 deg)"),
                     ((f"{p.phi:.3g}", label(s), int(p.gamma_counts.sum()),
                       f"{pct(p.gamma_over_90)} ± {pct(p.gamma_over_90_se)}",
                       f"{pct(p.gamma_in_window)} ± {pct(p.gamma_in_window_se)}",
+                      f"{pct(p.faces_over_90)} ± {pct(p.faces_over_90_se)}",
                       _paper(p.phi)[1])
                      for fill in fills for s, ps in readings.items() for p in ps
                      if p.values["particles.fill"] == fill)), ""]
@@ -143,7 +153,9 @@ def figure5(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
     checks = [Check(f"Fig 5, phi/phi_c = {p.phi:.3g}", f"{_paper(p.phi)[1]} above 90 deg "
                     f"(here within {100 * SHARE_TOLERANCE:g} point, its last digit)",
                     f"{pct(p.gamma_over_90)} (v_y < 0), {pct(p.gamma_in_window)} in "
-                    f"{lo:g}-{hi:g} deg", _agrees(p.gamma_over_90, p.phi), "fig5")
+                    f"{lo:g}-{hi:g} deg; the teeth's faces only: {pct(p.faces_over_90)}"
+                    + ("" if _agrees(p.faces_over_90, p.phi) else " (not the paper's either)"),
+                    _agrees(p.gamma_over_90, p.phi), "fig5")
               for p in std]
     return png, lines, checks
 
@@ -151,10 +163,11 @@ def figure5(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
 WALL = "contacts.wall.restitution"
 
 
-def figure5_wall(points: list[Point], fig5: list[Point], out: Path,
-                 note: str) -> tuple[Path, list[str], list[Check]]:
+def figure5_wall(points: list[Point], fig5: list[Point], out: Path, note: str,
+                 ghosts: list[Point] | None = None) -> tuple[Path, list[str], list[Check]]:
     """Fig 5's share moving with the drift against the wall's restitution e_w (fig5_wall), with
-    fig5's standard runs at the standard's e_w; the paper's shares marked."""
+    fig5's standard runs at the standard's e_w; the paper's shares marked. ghosts: the
+    standard without sphere-sphere contacts (fig5_ghosts), as rows of the table."""
     standard = by_reading(fig5).get(STANDARD, [])
     e_standard = scene_data(STANDARD)["contacts"]["wall"]["restitution"]  # given at 0.1 m/s
     fills = sorted({p.values["particles.fill"] for p in points})
@@ -172,15 +185,21 @@ def figure5_wall(points: list[Point], fig5: list[Point], out: Path,
                    label=f"paper at {series[0][1].phi:.3g}: {_paper(series[0][1].phi)[1]}")
         rows += [(f"{p.phi:.3g}", f"{e:g}" + (" (the standard, fig5)" if e == e_standard
                                              else ""),
-                  f"{pct(p.gamma_over_90)} ± {pct(p.gamma_over_90_se)}", _paper(p.phi)[1])
+                  f"{pct(p.gamma_over_90)} ± {pct(p.gamma_over_90_se)}",
+                  f"{pct(p.faces_over_90)} ± {pct(p.faces_over_90_se)}", _paper(p.phi)[1])
                  for e, p in series]
+        rows += [(f"{p.phi:.3g}", f"{e_standard:g}, no sphere-sphere contacts (fig5_ghosts)",
+                  f"{pct(p.gamma_over_90)} ± {pct(p.gamma_over_90_se)}",
+                  f"{pct(p.faces_over_90)} ± {pct(p.faces_over_90_se)}", _paper(p.phi)[1])
+                 for p in (ghosts or []) if p.values["particles.fill"] == fill]
     ax.set(xlabel="wall restitution e_w at 0.1 m/s",
            ylabel="v_y < 0 after a side-wall contact [%]",
            title="Fig 5's share against the wall's restitution (6.4 Hz, 7.5 mm)")
     png = finish(fig, (ax,), note, out / "fig5_wall.png")
     lines = ["## Fig 5's share against the wall's restitution (standard scene, 6.4 Hz)", "",
              f"{note}.", "",
-             *table(("phi/phi_c", "e_w at 0.1 m/s", "v_y < 0 (gamma > 90 deg)", "paper"), rows),
+             *table(("phi/phi_c", "e_w at 0.1 m/s", "v_y < 0 (gamma > 90 deg)",
+                     "faces only (tips left out)", "paper"), rows),
              ""]
     return png, lines, []
 
