@@ -349,6 +349,17 @@ def collision_error(rows: Sequence[Row], method: str, dt: float) -> float:
     return math.nan
 
 
+def drift_chain(drift: Sequence[Row], method: str, tolerance: float = TOLERANCE) -> list[Row]:
+    """The checked study-c settings of ``method``, finest first, up to the first whose drift
+    :func:`accepted` refuses: those whose drift holds at their dt and every finer one."""
+    out = []
+    for r in sorted((r for r in drift if r.method == method and r.checked), key=lambda r: r.dt):
+        if not accepted(r, tolerance):
+            break
+        out.append(r)
+    return out
+
+
 def conclude(rows: Sequence[Row], *, tolerance: float = TOLERANCE,
              baseline: tuple = ("gear5", 1e-5)) -> Conclusion | None:
     """The cheapest (smallest wall time per simulated second) checked setting of study c whose
@@ -363,9 +374,7 @@ def conclude(rows: Sequence[Row], *, tolerance: float = TOLERANCE,
     with_a = any(r.study == "a" and r.quantity == "restitution" for r in rows)
     passing = []
     for m in sorted({r.method for r in drift}):
-        for r in sorted((r for r in drift if r.method == m and r.checked), key=lambda r: r.dt):
-            if not accepted(r, tolerance):
-                break
+        for r in drift_chain(drift, m, tolerance):
             if with_a and not collision_error(rows, m, r.dt) <= tolerance:
                 break
             passing.append(r)

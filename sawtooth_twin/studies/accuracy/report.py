@@ -18,7 +18,7 @@ import numba
 from ...engine.integrators import METHODS
 from ..markdown import table
 from ..store import csv_cell
-from .analysis import (Conclusion, Row, accepted, collision_error, conclude, run_spread,
+from .analysis import (Conclusion, Row, collision_error, conclude, drift_chain, run_spread,
                        seed_correlation)
 from .cases import (
     COLLISION_SPEEDS,
@@ -265,9 +265,9 @@ def _limits_md(c: Conclusion, rows: Sequence[Row]) -> list[str]:
         out.append(f"- Single collisions with {c.method} at its largest dt there "
                    f"({fmt_dt(top.dt)} s): restitution off by {100 * top.error:.2g} % "
                    f"({top.note.split(': ')[-1]}).")
-    for r in rows:
-        if (r.study == "c" and r.quantity == "drift_speed" and r.checked and accepted(r)
-                and (r.method, r.dt) not in c.passing and c.collisions_checked):
+    drift = [r for r in rows if r.study == "c" and r.quantity == "drift_speed"]
+    for r in [r for m in sorted({r.method for r in drift}) for r in drift_chain(drift, m)]:
+        if (r.method, r.dt) not in c.passing and c.collisions_checked:
             e = collision_error(rows, r.method, r.dt)
             if not e <= c.tolerance:
                 out.append(f"- {r.method} at {fmt_dt(r.dt)} s keeps the drift "
