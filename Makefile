@@ -56,7 +56,7 @@ bench-lammps: $(STAMP)
 # readings of Table I), then the plots. Sweeps resume from their CSVs, so with the committed CSVs
 # this only redraws; delete them to recompute (README.md there gives each sweep's run time).
 REPRO := docs/reproduction
-SWEEPS := fig2 fig2_ghosts fig4 fig5 fig5_wall fig5_ghosts fig6 fig6_width fig6_frequency fig7 fig7_ghosts undamped \
+SWEEPS := fig2 fig2_ghosts fig2_wall fig4 fig5 fig5_wall fig5_ghosts fig6 fig6_width fig6_frequency fig7 fig7_ghosts undamped \
 	calibrate_restitution calibrate_others fig2_w20_table1 calibrate_width calibrate_dilute fig6_fine
 reproduce: $(STAMP)
 	for s in $(SWEEPS); do \
