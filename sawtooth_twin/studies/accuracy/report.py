@@ -18,8 +18,15 @@ import numba
 from ...engine.integrators import METHODS
 from ..markdown import table
 from ..store import csv_cell
-from .analysis import (Conclusion, Row, collision_error, conclude, drift_chain, run_spread,
-                       seed_correlation)
+from .analysis import (
+    Conclusion,
+    Row,
+    collision_error,
+    conclude,
+    drift_chain,
+    run_spread,
+    seed_correlation,
+)
 from .cases import (
     COLLISION_SPEEDS,
     DRIFT,
