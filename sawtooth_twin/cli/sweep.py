@@ -24,8 +24,8 @@ def add_parser(sub) -> None:
     swp.add_argument("--dt", type=float, help="override every run's time step [s]")
     swp.add_argument("--fast", action="store_true",
                      help="use the cheapest integrator and dt that keep the standard scene's "
-                          "drift within 2 %% of the reference (docs/accuracy; not with "
-                          "--method/--dt)")
+                          "drift and its single collisions' restitution within 2 %% of the "
+                          "reference (docs/accuracy; not with --method/--dt)")
     swp.add_argument("--quiet", action="store_true", help="no progress bar")
     swp.set_defaults(func=lambda args: run(args, swp))
 
