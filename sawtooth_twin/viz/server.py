@@ -24,17 +24,43 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+# Stopping: the server writes what it has received a little later than it receives it (more
+# so on a loaded machine), and a SIGTERM ends it without writing the rest. So a stop first
+# waits until the saved file has not grown for QUIET seconds (at most DRAIN_TIMEOUT).
+QUIET = 1.0           # [s]
+DRAIN_TIMEOUT = 30.0  # [s]
+
+
 @dataclass
 class Server:
     """A running server: its process (the leader of its own process group: the ``rerun``
-    script runs the real binary as a child) and the URL to stream to."""
+    script runs the real binary as a child), the URL to stream to and the file it saves to."""
 
     proc: subprocess.Popen
     url: str
+    save: Path | None = None
+
+    def drain(self, *, quiet: float = QUIET, timeout: float = DRAIN_TIMEOUT) -> bool:
+        """Wait until the saved file has not grown for ``quiet`` seconds [s], at most
+        ``timeout`` [s]; True if it settled (or there is no file to wait for)."""
+        if self.save is None:
+            return True
+        give_up = time.monotonic() + timeout
+        size, since = -1, time.monotonic()
+        while self.proc.poll() is None and time.monotonic() < give_up:
+            now = self.save.stat().st_size if self.save.exists() else -1
+            if now != size:
+                size, since = now, time.monotonic()
+            elif time.monotonic() - since >= quiet:
+                return True
+            time.sleep(0.05)
+        return self.proc.poll() is not None
 
     def stop(self, sig: int = signal.SIGTERM) -> None:
-        """Send ``sig`` (default SIGTERM; SIGKILL: as if it crashed) to the whole group and
-        reap it."""
+        """Send ``sig`` (default SIGTERM, after :meth:`drain`; SIGKILL: as if it crashed, at
+        once) to the whole group and reap it."""
+        if sig != signal.SIGKILL:
+            self.drain()
         if self.proc.poll() is None:
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(self.proc.pid, sig)
@@ -49,14 +75,14 @@ class Server:
 def serve(save: Path, *, port: int | None = None, timeout: float = 60.0) -> Iterator[Server]:
     """A server on ``port`` (default: a free one) saving to ``save``, listening when this
     returns (RuntimeError if it dies or does not listen within ``timeout`` [s]); stopped at
-    the end."""
+    the end, once what it received is saved (:meth:`Server.drain`)."""
     port = port or free_port()
     exe = viewer_executable() or "rerun"
     proc = subprocess.Popen([exe, "--port", str(port), "--save", str(save)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True,
                             env={**os.environ, "RERUN_TELEMETRY_ENABLED": "false"})
-    server = Server(proc, f"rerun+http://127.0.0.1:{port}/proxy")
+    server = Server(proc, f"rerun+http://127.0.0.1:{port}/proxy", Path(save))
     try:
         give_up = time.monotonic() + timeout
         while True:

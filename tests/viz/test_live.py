@@ -50,12 +50,23 @@ def markers():
                               line_width=0.001)
 
 
+def saved_frames(path) -> int:
+    """The sphere frames in the server's file so far (0 while it cannot be read yet)."""
+    try:
+        return len(read_rrd(path).get("/spheres", []))
+    except Exception:   # a chunk still being written: not yet
+        return 0
+
+
 def test_offered_frames_arrive_exactly(tmp_path):
     with serve(tmp_path / "live.rrd") as server:
         live = LiveStream(server.url, name="t", radius=R, scene_yaml="seed: 1\n")
         live.offer("markers", markers(), 0)
         offer_frames(live, range(40))
         counts = live.close(timeout=30)
+        # the server saves a little after it receives (seen under load in a clean-clone run:
+        # 5 of 40 frames in the file when it was stopped at once)
+        wait_until(lambda: saved_frames(tmp_path / "live.rrd") >= 40, "40 frames saved")
     assert (counts.frames_sent, counts.frames_dropped, counts.messages_dropped) == (40, 0, 0)
     rows = read_rrd(tmp_path / "live.rrd")
     assert {"/spheres", "/plots/drift_speed", "/channel/walls", "/scene"} <= set(rows)
