@@ -24,9 +24,10 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-# Stopping: the server writes what it has received a little later than it receives it (more
-# so on a loaded machine), and a SIGTERM ends it without writing the rest. So a stop first
-# waits until the saved file has not grown for QUIET seconds (at most DRAIN_TIMEOUT).
+# Stopping: the server saves what it receives a little later than the stream reports it sent
+# (on a loaded machine a SIGTERM right after a stream's close once left 5 of its 40 frames in
+# the file). So a stop first waits until the saved file has not grown for QUIET seconds (at
+# most DRAIN_TIMEOUT).
 QUIET = 1.0           # [s]
 DRAIN_TIMEOUT = 30.0  # [s]
 
