@@ -112,8 +112,6 @@ def figure5(points: list[Point], out: Path, note: str) -> tuple[Path, list[str],
                      yerr=100 * np.nan_to_num(y[:, 1]), capsize=2, hatch=hatch,
                      color=STYLE.get(s, {}).get("color"), alpha=0.8 if j == 0 else 0.45,
                      label=f"{tag(s)} {what}")
-    for k, (s, ps) in enumerate(readings.items()):
-        xs = np.arange(len(ps))
         faces = np.array([(p.faces_over_90, p.faces_over_90_se) for p in ps])
         if np.isfinite(faces[:, 0]).any():
             bars.errorbar(xs + (2 * k - len(readings) + 0.5) * width, 100 * faces[:, 0],
