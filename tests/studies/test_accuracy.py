@@ -214,8 +214,7 @@ def test_a_setting_must_also_keep_its_collisions():
     assert ("verlet", 1e-4) not in c.passing and ("gear5", 1e-5) in c.passing
     short = fine[:-1] + [_a("verlet", 5e-5, 0.001)]  # study a stops short of 1e-4
     assert ("verlet", 1e-4) not in analysis.conclude(HAND_MADE + short).passing
-    assert analysis.collision_error(short, "verlet", 1e-4) != analysis.collision_error(
-        short, "verlet", 1e-4)  # nan: not measured
+    assert math.isnan(analysis.collision_error(short, "verlet", 1e-4))  # not measured
     assert not analysis.conclude(HAND_MADE).collisions_checked
 
 

@@ -167,10 +167,15 @@ def pool(runs: Sequence[Run], keys: Sequence[str]) -> list[Point]:
     return points
 
 
+def _has_faces(run: Run) -> bool:
+    """Whether the run's row has the per-face columns (a CSV from before them has not)."""
+    return all(run.row.get(f"wall_collisions_{f}", "") not in ("", None) for f in FACES)
+
+
 def _share_leaving_out(run: Run, left_out: Sequence[str]) -> float:
     """One run's share above 90 deg of the side-wall contacts that did not end on a face in
     ``left_out`` (nan without the per-face columns)."""
-    if any(run.row.get(f"wall_collisions_{f}", "") in ("", None) for f in FACES):
+    if not _has_faces(run):
         return math.nan
     kept = [(int(run.row[f"wall_collisions_{f}"]), run.number(f"gamma_over_90_{f}"))
             for f in FACES if f not in left_out]
@@ -180,7 +185,7 @@ def _share_leaving_out(run: Run, left_out: Sequence[str]) -> float:
 
 def _face_shares(group: Sequence[Run], total: int) -> dict | None:
     """FaceShare per face of the runs of one point, or None if a run has no per-face cells."""
-    if any(r.row.get(f"wall_collisions_{f}", "") in ("", None) for r in group for f in FACES):
+    if not all(_has_faces(r) for r in group):
         return None
     out = {}
     for f in FACES:
