@@ -57,16 +57,22 @@ def drift_series(mcap: Path, *, warn=None
 
 
 def play_when_commanded(twin: subprocess.Popen, commander: subprocess.Popen, namespace: str,
-                        env: dict[str, str], timeout: float = 600.0) -> int | None:
-    """Play the twin (started paused) once it serves and the commander publishes on its shaker
-    topics: at real_time_factor 0 a twin that ran from its start would be seconds of simulated
-    time ahead of a commander still starting. None once it plays; the twin's exit status if it
-    ended first."""
+                        env: dict[str, str], at_start: int = 0,
+                        timeout: float = 600.0) -> int | None:
+    """Play the twin (started paused) once it serves, the commander publishes on its shaker
+    topics and the twin has received the ``at_start`` commands of the profile at t = 0 (its
+    /diagnostics count them): at real_time_factor 0 a twin that ran from its start would be
+    seconds of simulated time ahead of a commander still starting, and a commander's publisher
+    on the graph is not yet a command received (seen under load: a 3 s demo over before the
+    first command arrived). None once it plays; the twin's exit status if it ended first."""
     # rclpy only for the demo, which talks to the twin it started
     import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
     from std_srvs.srv import SetBool
+
+    import msg_adapters as ma
 
     from ..ros.interface import DRIVE_TOPICS, TOPICS
 
@@ -76,12 +82,23 @@ def play_when_commanded(twin: subprocess.Popen, commander: subprocess.Popen, nam
     node = rclpy.create_node("demo", namespace=namespace or "/", context=context)
     pause = node.create_client(SetBool, "sawtooth_twin/pause")
     topics = [node.resolve_topic_name(TOPICS[name].name) for name in DRIVE_TOPICS]
+    twin_name = node.resolve_topic_name("sawtooth_twin")  # the twin's full name: its status's
+    heard = [0]
+
+    def on_status(msg: DiagnosticArray) -> None:
+        for st in ma.diagnostic_statuses(msg):
+            if st.name == twin_name and "commands_received" in st.values:
+                heard[0] = max(heard[0], int(st.values["commands_received"]))
+
+    node.create_subscription(DiagnosticArray, TOPICS["diagnostics"].name, on_status,
+                             TOPICS["diagnostics"].qos)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
     try:
         give_up = time.monotonic() + timeout
         while not (pause.service_is_ready()
-                   and all(node.count_publishers(t) > 0 for t in topics)):
+                   and all(node.count_publishers(t) > 0 for t in topics)
+                   and heard[0] >= at_start):
             if twin.poll() is not None:
                 return twin.returncode
             if commander.poll() is not None or time.monotonic() > give_up:
@@ -121,7 +138,8 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
     py = sys.executable
     from ..ros.profiles import load_profile  # the demo's own dependencies, when it runs
 
-    load_profile(find_profile(profile))  # a bad profile fails here, before anything starts
+    # a bad profile fails here, before anything starts
+    at_start = sum(c.time <= 0 for c in load_profile(find_profile(profile)))
     twin = subprocess.Popen(
         [py, "-m", "sawtooth_twin.ros.node", "--ros-args", *rig_arguments(namespace),
          "-p", f"scene:={scene}",
@@ -133,7 +151,7 @@ def run_demo(*, scene: str, profile: str, duration: float, out: Path,
          "-p", f"profile:={profile}",
          "-p", "use_sim_time:=true"], env=env)
     try:
-        status = play_when_commanded(twin, commander, namespace, env)
+        status = play_when_commanded(twin, commander, namespace, env, at_start)
         if status is None:
             status = twin.wait()
     finally:

@@ -4,14 +4,16 @@
 
 Parameters: ``profile`` (a file, or the name of one in config/commands; schema in
 ``profiles.py``), ``exit_when_done`` (leave once the last command is out), and ROS's own
-``use_sim_time``: with it the profile's times are simulated seconds on the twin's /clock.
-Commands wait until the shaker topics have a subscriber, so none is lost at start-up.
+``use_sim_time``: with it the profile's times are simulated seconds on the twin's /clock
+(before its first tick the time is 0, so the commands for t = 0 go out while a twin waits
+paused). Commands wait until the shaker topics have a subscriber, so none is lost at start-up.
 """
 from __future__ import annotations
 
 import sys
 
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
 
@@ -21,7 +23,10 @@ from .interface import DRIVE_TOPICS, TOPICS
 from .main import destroyed_on_error, run
 from .profiles import load_profile
 
-CHECK_PERIOD = 0.005  # [s on the node's clock] between looks at the schedule
+# [s of wall time] between looks at the schedule. Wall time, not the node's clock: on sim time
+# a timer stands still with the clock, and a twin paused at t = 0 (the demo's start) must still
+# get the profile's commands for t = 0 before it plays.
+CHECK_PERIOD = 0.005
 
 
 class ShakerCommander(Node):
@@ -40,11 +45,13 @@ class ShakerCommander(Node):
             self.commands = load_profile(path)
             self.exit_when_done = self.get_parameter("exit_when_done").value
             self.sent = 0
+            self._clock_started = False
             self.finished = Future()
             self.pubs = {name: self.create_publisher(TOPICS[name].type, TOPICS[name].name,
                                                      TOPICS[name].qos)
                          for name in DRIVE_TOPICS}
-            self._timer = self.create_timer(CHECK_PERIOD, self._tick)
+            self._timer = self.create_timer(CHECK_PERIOD, self._tick,
+                                            clock=Clock(clock_type=ClockType.STEADY_TIME))
             self.get_logger().info(f"profile {path}: {len(self.commands)} commands up to "
                                    f"t = {self.commands[-1].time:g} s")
 
@@ -52,6 +59,10 @@ class ShakerCommander(Node):
         if any(p.get_subscription_count() == 0 for p in self.pubs.values()):
             return  # nobody listens yet: a reliable but volatile topic would drop it
         now = self.get_clock().now().nanoseconds * 1e-9
+        if now > 0 and not self._clock_started:
+            # where this commander joined the clock: a step due before that goes out now
+            self._clock_started = True
+            self.get_logger().info(f"t = {now:.4f} s: following the clock from here")
         while self.sent < len(self.commands) and self.commands[self.sent].time <= now:
             c = self.commands[self.sent]
             self.pubs[c.name].publish(TOPICS[c.name].type(data=c.value))

@@ -239,6 +239,18 @@ def test_each_rig_has_its_own_clock_frame_and_diagnostics(rigs):
     assert all(t % 50_000_000 == 0 for t in lab.seen["rig2"].clock)
 
 
+def commander_time(lab, what: str) -> float:
+    """The time [s of rig1's clock] of the rig1 commander's first log line containing
+    ``what`` (its lines start "t = X s: ")."""
+    line = next(m for m in lab.logs("rig1.shaker_commander") if what in m)
+    return float(line.split("t = ")[1].split(" s")[0])
+
+
+def commander_joined(lab) -> float:
+    """Where the rig1 commander first read rig1's clock [s]."""
+    return commander_time(lab, "following the clock from here")
+
+
 def test_drive_parameters_show_the_drive_in_force(rigs):
     """Row 4: after a command on the topic (rig2 from this probe, rig1 from its commander on
     rig1's clock) GetParameters gives the drive in force; a refused command changes neither."""
@@ -262,13 +274,11 @@ def test_drive_parameters_show_the_drive_in_force(rigs):
         return [m for m in lab.logs("rig1.shaker_commander") if "amplitude 0.01" in m]
     wait_for(sent, "the commander's log line")
     assert len(sent()) == 1
-    def t_of(line: str) -> float:
-        return float(line.split("t = ")[1].split(" s")[0])
-    t_sent = t_of(sent()[0])
-    t_first = t_of([m for m in lab.logs("rig1.shaker_commander") if "amplitude 0.0075" in m][0])
-    # On rig1's clock, which it follows as soon as it ticks: at 1.5 s, or at once with the
-    # profile's first command when rig1's topics were matched later than that (a loaded host)
-    assert 1.5 <= t_sent and (t_sent < 2.0 or t_sent == t_first), (t_sent, t_first)
+    t_sent = commander_time(lab, "amplitude 0.01")
+    t_joined = commander_joined(lab)
+    # On rig1's clock, which it follows as soon as it ticks: at 1.5 s, or at once where it
+    # joined the clock when that was later (matched late on a loaded host)
+    assert 1.5 <= t_sent and (t_sent < 2.0 or t_sent == t_joined), (t_sent, t_joined)
     assert round(t_sent * 30, 2).is_integer()   # on rig1's 30 Hz frame grid
 
 
@@ -467,5 +477,9 @@ def test_sigterm_and_sigint_end_the_rigs_cleanly(rigs):
         commands = [(m.log_time, d.data) for _, _, m, d in reader.iter_decoded_messages(
             topics=["/rig1/shaker/amplitude"])]
     assert [v for _, v in commands][:2] == [0.0075, 0.01]
-    assert 1.5e9 <= commands[1][0] and (commands[1][0] < 2.0e9
-                                        or commands[1][0] == commands[0][0])
+    # Received at 1.5 s of rig1's clock or soon after; or, when the commander joined rig1's
+    # clock after that (a loaded host), after it sent the step at once where it joined (its
+    # own log says which; the recording alone cannot tell)
+    t_sent = commander_time(lab, "amplitude 0.01")
+    assert 1.5e9 <= commands[1][0] and commands[1][0] >= t_sent * 1e9
+    assert commands[1][0] < 2.0e9 or t_sent == commander_joined(lab), (commands, t_sent)
